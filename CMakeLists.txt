@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(dmvr LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(GTest CONFIG REQUIRED)
+find_package(verilator REQUIRED HINTS $ENV{VERILATOR_ROOT})
+find_package(PkgConfig REQUIRED)
+# OpenImageIO's own CMake package names OpenCV's include dir; pkg-config does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+set(DMVR_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH "shared real data sets")
+
+enable_testing()
+include(GoogleTest)
+include(cmake/DmvrVerilate.cmake)
+
+add_subdirectory(cpp_model)
+add_subdirectory(sim)
+add_subdirectory(tests)
+add_subdirectory(fpga)

@@ -1,0 +1,92 @@
+// The `float` model: the hardware's algorithm (DESIGN §2.1-§2.2) in double precision, the
+// accuracy reference of the fixed model. Same lattice, same clamped neighbours, same trilinear
+// interpolation of density and of per-voxel gradients, same lighting; the scene's `exact`
+// switches replace what the hardware approximates (constant view vector, table specular power).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "dmvr/image.h"
+#include "dmvr/scene.h"
+#include "dmvr/transfer_function.h"
+#include "dmvr/view.h"
+#include "dmvr/volume.h"
+
+namespace dmvr {
+
+// The volume as the float model reads it: stored values plus precomputed gradients.
+struct FloatVolume {
+  const Volume* volume = nullptr;
+  std::vector<glm::dvec3> gradients;
+};
+FloatVolume prepare_float_volume(const Volume& volume, GradientFilter filter);
+
+// Lattice indices k of the samples p = origin + k·step·direction inside the closed box
+// [0, n-1] (voxel index space); empty when first > last.
+struct SampleRange {
+  int64_t first = 0, last = -1;
+  int64_t count() const { return last >= first ? last - first + 1 : 0; }
+};
+// step in world units. A zero direction component keeps the ray if it lies inside that slab.
+SampleRange clip_ray(const Ray& ray, const Volume& volume, double step);
+
+// Trilinear interpolation at a voxel-space position (clamped to the box).
+double sample_density(const FloatVolume& fv, glm::dvec3 voxel_pos);
+glm::dvec3 sample_gradient(const FloatVolume& fv, glm::dvec3 voxel_pos);
+
+// Phong lighting of DESIGN §2.2: c = c_tf·(ka + kd·max(0, N·L)) + ks·max(0, N·H)^n, clamped,
+// N = -g/|g|; only ambient below the gradient threshold.
+struct Lighting {
+  ShadingSpec spec;
+  bool analytic_specular = false;
+  std::vector<double> specular_table;  // x^n at x = i/(size-1), linearly interpolated
+  double specular_power(double n_dot_h) const;
+  glm::dvec3 shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 light,
+                   glm::dvec3 view) const;
+};
+inline constexpr int kSpecularTableSize = 256;
+
+struct RayResult {
+  double rgba[4] = {0, 0, 0, 0};  // premultiplied colour and accumulated opacity
+  int64_t samples = 0;            // composited (every lattice sample for MIP)
+  bool terminated = false;        // stopped by early ray termination before its last sample
+};
+
+struct RenderStats {
+  double wall_seconds = 0.0;
+  uint64_t rays = 0, samples = 0, terminated_rays = 0;
+};
+
+struct RenderResult {
+  Image image;
+  RenderStats stats;
+};
+
+using Progress = std::function<void(int rows_done, int rows)>;
+
+class FloatRenderer {
+ public:
+  FloatRenderer(const Scene& scene, const FloatVolume& volume);
+  RayResult cast(int px, int py) const;
+  // Rows are shared out to threads; the image does not depend on their number.
+  RenderResult render(const Progress& progress = {}, unsigned threads = 0) const;
+  const View& view() const { return view_; }
+
+ private:
+  const Scene& scene_;
+  const FloatVolume& fv_;
+  View view_;
+  TransferFunction tf_;
+  Lighting lighting_;
+  double step_world_;
+  glm::dvec3 light_dir_;  // towards the light; for a headlight, equal to the view vector
+};
+
+// Final pixel value: round(255·C), C clamped to [0, 1].
+uint8_t to_pixel(double c);
+
+}  // namespace dmvr

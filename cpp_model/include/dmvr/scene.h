@@ -1,0 +1,73 @@
+// dmvr::Scene: a scene file (DESIGN §6) parsed and validated. Every key is checked: an unknown
+// key, a wrong type or an out-of-range value is a dmvr::Error naming the file and the key path
+// ("scene.json: camera.fov_deg: 200 is out of range (0, 180)").
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+namespace dmvr {
+
+enum class Projection { perspective, parallel };
+enum class RenderMode { composite, mip };
+enum class GradientFilter { central, sobel };
+
+struct VolumeSource {
+  std::filesystem::path file;          // resolved path, empty for synthetic volumes
+  std::string synthetic;               // "sphere", "phantom", "marschner_lobb" or empty
+  glm::ivec3 size{64, 64, 64};         // synthetic only
+  int bits = 8;                        // synthetic only
+  GradientFilter gradient = GradientFilter::central;
+};
+
+struct CameraSpec {
+  Projection projection = Projection::perspective;
+  // Either an orbit around the box centre or an explicit eye/target/up.
+  bool has_orbit = true;
+  double azimuth_deg = 30.0, elevation_deg = 20.0, distance = 2.5;
+  glm::dvec3 eye{0.0}, target{0.0}, up{0.0, 1.0, 0.0};
+  double fov_deg = 30.0;
+  int width = 256, height = 256;
+};
+
+struct TransferPoint {
+  double density;
+  std::array<double, 4> rgba;
+};
+
+struct ShadingSpec {
+  bool enabled = false;  // without a "shading" block, samples are unshaded
+  double ambient = 0.2, diffuse = 0.7, specular = 0.3, shininess = 24.0;
+  std::optional<glm::dvec3> light_dir;  // world space, towards the light; none = headlight
+  double gradient_threshold = 1.0;      // |g| below this (stored units per world unit): ambient
+};
+
+// The float model's exact variants of what the hardware approximates (DESIGN §1).
+struct ExactSwitches {
+  bool per_ray_view = false;       // V from each ray instead of one per frame
+  bool analytic_specular = false;  // pow() instead of the specular power table
+};
+
+struct Scene {
+  std::filesystem::path path;  // the scene file, for messages
+  VolumeSource volume;
+  CameraSpec camera;
+  std::vector<TransferPoint> transfer_function;  // empty: ramp over the stored range
+  ShadingSpec shading;
+  double step = 0.5;  // in units of the smallest spacing
+  RenderMode mode = RenderMode::composite;
+  double early_ray_termination = 1.0;  // accumulated opacity at which a ray stops
+  ExactSwitches exact;
+};
+
+// Parses and validates; resolves the volume path against the scene file, then $DMVR_DATA.
+Scene load_scene(const std::filesystem::path& file);
+Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file);
+
+}  // namespace dmvr

@@ -1,0 +1,23 @@
+#include "models.h"
+
+#include "dmvr/error.h"
+
+namespace dmvr {
+
+const std::vector<std::string>& model_names() {
+  static const std::vector<std::string> names = {"float", "exact"};
+  return names;
+}
+
+RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,
+                       const Progress& progress) {
+  if (name == "float" || name == "exact") {
+    Scene s = scene;
+    if (name == "exact") s.exact = {.per_ray_view = true, .analytic_specular = true};
+    const FloatVolume fv = prepare_float_volume(volume, s.volume.gradient);
+    return FloatRenderer(s, fv).render(progress);
+  }
+  throw Error("unknown model '" + name + "'");
+}
+
+}  // namespace dmvr

@@ -1,0 +1,21 @@
+// The models `dmvr` can run, by name. Each renders a scene's volume into an image and the
+// architectural counts; later models (fixed, rtl) register here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dmvr/float_renderer.h"
+#include "dmvr/scene.h"
+#include "dmvr/volume.h"
+
+namespace dmvr {
+
+// float: the hardware's algorithm in double precision.
+// exact: float with every exact switch on (per-ray view vector, analytic specular power), so
+//        `compare --models float,exact` measures the hardware's approximations alone.
+const std::vector<std::string>& model_names();
+RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,
+                       const Progress& progress);
+
+}  // namespace dmvr

@@ -1,0 +1,171 @@
+// Scene validation: every example scene parses; every kind of mistake names its key.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "dmvr/error.h"
+#include "dmvr/scene.h"
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string error_of(const json& doc) {
+  try {
+    dmvr::parse_scene(doc, "t.json");
+  } catch (const dmvr::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const json kMinimal = {{"volume", {{"synthetic", "sphere"}}}};
+
+json with(const json& patch) {
+  json doc = kMinimal;
+  doc.merge_patch(patch);
+  return doc;
+}
+
+TEST(Scene, ExampleScenesParse) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(std::string(DMVR_ASSETS) + "/scenes")) {
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(dmvr::load_scene(e.path()));
+    ++count;
+  }
+  EXPECT_GE(count, 5);
+}
+
+TEST(Scene, DefaultsOfAMinimalScene) {
+  const dmvr::Scene s = dmvr::parse_scene(kMinimal, "t.json");
+  EXPECT_EQ(s.volume.synthetic, "sphere");
+  EXPECT_EQ(s.camera.projection, dmvr::Projection::perspective);
+  EXPECT_EQ(s.camera.width, 256);
+  EXPECT_TRUE(s.transfer_function.empty());
+  EXPECT_FALSE(s.shading.enabled);
+  EXPECT_EQ(s.mode, dmvr::RenderMode::composite);
+  EXPECT_EQ(s.early_ray_termination, 1.0);
+}
+
+TEST(Scene, ReadsEveryKey) {
+  const json doc = json::parse(R"({
+    "volume": {"synthetic": "marschner_lobb", "size": [41, 42, 43], "bits": 16, "gradient": "sobel"},
+    "camera": {"projection": "parallel", "eye": [1, 2, 3], "target": [4, 5, 6], "up": [0, 0, 1],
+               "fov_deg": 45, "width": 17, "height": 9},
+    "transfer_function": {"points": [[0, 0,0,0,0], [10, 1,0.5,0.25,0.125]]},
+    "shading": {"ambient": 0.1, "diffuse": 0.2, "specular": 0.3, "shininess": 8,
+                "light_dir": [0, 1, 0], "gradient_threshold": 2},
+    "sampling": {"step": 0.25}, "mode": "mip", "early_ray_termination": 0.5,
+    "exact": {"per_ray_view": true, "analytic_specular": true}, "hardware": {}})");
+  const dmvr::Scene s = dmvr::parse_scene(doc, "t.json");
+  EXPECT_EQ(s.volume.size, glm::ivec3(41, 42, 43));
+  EXPECT_EQ(s.volume.bits, 16);
+  EXPECT_EQ(s.volume.gradient, dmvr::GradientFilter::sobel);
+  EXPECT_FALSE(s.camera.has_orbit);
+  EXPECT_EQ(s.camera.up, glm::dvec3(0, 0, 1));
+  EXPECT_EQ(s.camera.width, 17);
+  EXPECT_EQ(s.transfer_function.size(), 2u);
+  EXPECT_EQ(s.transfer_function[1].rgba[3], 0.125);
+  EXPECT_TRUE(s.shading.enabled);
+  EXPECT_EQ(*s.shading.light_dir, glm::dvec3(0, 1, 0));
+  EXPECT_EQ(s.shading.gradient_threshold, 2.0);
+  EXPECT_EQ(s.step, 0.25);
+  EXPECT_EQ(s.mode, dmvr::RenderMode::mip);
+  EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular);
+}
+
+struct Mistake {
+  const char* patch;
+  std::vector<std::string> words;
+};
+
+TEST(Scene, EveryMistakeNamesItsKey) {
+  const std::vector<Mistake> mistakes = {
+      {R"({"colour": 1})", {"t.json", "colour", "unknown key"}},
+      {R"({"camera": {"orbit": {"azimut": 3}}})", {"camera.orbit.azimut", "unknown key"}},
+      {R"({"camera": {"width": 2.5}})", {"camera.width", "integer"}},
+      {R"({"camera": {"width": 0}})", {"camera.width", "out of range"}},
+      {R"({"camera": {"fov_deg": 180}})", {"camera.fov_deg", "out of range"}},
+      {R"({"camera": {"projection": "fisheye"}})", {"camera.projection", "fisheye", "perspective"}},
+      {R"({"camera": {"orbit": {"elevation": 90}}})", {"camera.orbit.elevation"}},
+      {R"({"camera": {"orbit": {"distance": 0}}})", {"camera.orbit.distance"}},
+      {R"({"camera": {"eye": [0, 0, 1]}})", {"camera", "target"}},
+      {R"({"camera": {"eye": [0, 0, 1], "target": [0, 0, 1]}})", {"camera.target", "eye"}},
+      {R"({"camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "up": [0, 0, 2]}})", {"camera.up", "parallel"}},
+      {R"({"camera": {"eye": [0, "x", 1], "target": [0, 0, 0]}})", {"camera.eye", "3 numbers"}},
+      {R"({"camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "orbit": {}}})", {"camera", "orbit"}},
+      {R"({"transfer_function": {}})", {"transfer_function", "points"}},
+      {R"({"transfer_function": {"points": []}})", {"transfer_function.points", "non-empty"}},
+      {R"({"transfer_function": {"points": [[0, 1, 1, 1, 1.5]]}})", {"transfer_function.points[0][4]", "out of range"}},
+      {R"({"transfer_function": {"points": [[10, 1,1,1,1], [5, 1,1,1,1]]}})", {"transfer_function.points[1][0]", "decrease"}},
+      {R"({"transfer_function": {"points": [[-1, 1,1,1,1]]}})", {"transfer_function.points[0][0]"}},
+      {R"({"shading": {"ambient": "lots"}})", {"shading.ambient", "number"}},
+      {R"({"shading": {"light_dir": [0, 0, 0]}})", {"shading.light_dir", "zero"}},
+      {R"({"sampling": {"step": 0}})", {"sampling.step", "out of range"}},
+      {R"({"mode": "xray"})", {"mode", "xray", "composite"}},
+      {R"({"early_ray_termination": 0})", {"early_ray_termination", "out of range"}},
+      {R"({"early_ray_termination": 1.5})", {"early_ray_termination", "out of range"}},
+      {R"({"exact": {"per_ray_view": 1}})", {"exact.per_ray_view", "true or false"}},
+      {R"({"hardware": {"pipelines": 4}})", {"hardware.pipelines", "unknown key"}},
+      {R"({"volume": {"synthetic": "torus"}})", {"volume.synthetic", "torus"}},
+      {R"({"volume": {"synthetic": "sphere", "size": 0}})", {"volume.size"}},
+      {R"({"volume": {"synthetic": "sphere", "size": [4, 4]}})", {"volume.size"}},
+      {R"({"volume": {"synthetic": "sphere", "bits": 12}})", {"volume.bits"}},
+      {R"({"volume": {"synthetic": "sphere", "gradient": "magic"}})", {"volume.gradient", "magic"}},
+      {R"({"volume": {"synthetic": "sphere", "file": "a.nhdr"}})", {"volume", "exactly one"}},
+  };
+  for (const Mistake& m : mistakes) {
+    SCOPED_TRACE(m.patch);
+    const std::string e = error_of(with(json::parse(m.patch)));
+    ASSERT_FALSE(e.empty()) << "accepted";
+    for (const std::string& w : m.words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of(json::array()).find("JSON object"), std::string::npos);
+  EXPECT_NE(error_of(json::object()).find("volume"), std::string::npos);
+}
+
+TEST(Scene, VolumePathsResolveBesideTheSceneThenInDmvrData) {
+  const fs::path dir = fs::temp_directory_path() / "dmvr_scene_paths";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scenes");
+  fs::create_directories(dir / "data" / "volumes");
+  std::ofstream(dir / "scenes" / "here.nhdr") << "x";
+  std::ofstream(dir / "data" / "volumes" / "there.nhdr") << "x";
+  const json here = {{"volume", {{"file", "here.nhdr"}}}};
+  const json there = {{"volume", {{"file", "volumes/there.nhdr"}}}};
+  const fs::path scene = dir / "scenes" / "s.json";
+
+  EXPECT_EQ(dmvr::parse_scene(here, scene).volume.file, dir / "scenes" / "here.nhdr");
+  unsetenv("DMVR_DATA");
+  EXPECT_THROW(dmvr::parse_scene(there, scene), dmvr::Error);
+  setenv("DMVR_DATA", (dir / "data").c_str(), 1);
+  EXPECT_EQ(dmvr::parse_scene(there, scene).volume.file, dir / "data" / "volumes" / "there.nhdr");
+  try {
+    dmvr::parse_scene({{"volume", {{"file", "absent.nhdr"}}}}, scene);
+    FAIL() << "accepted a missing file";
+  } catch (const dmvr::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.nhdr"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("DMVR_DATA"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Scene, UnreadableFiles) {
+  EXPECT_THROW(dmvr::load_scene("/nonexistent/s.json"), dmvr::Error);
+  const fs::path bad = fs::temp_directory_path() / "dmvr_bad_scene.json";
+  std::ofstream(bad) << "{\"volume\": ";
+  try {
+    dmvr::load_scene(bad);
+    FAIL();
+  } catch (const dmvr::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("dmvr_bad_scene.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("JSON"), std::string::npos);
+  }
+  fs::remove(bad);
+}
+
+}  // namespace

@@ -1,0 +1,14 @@
+# System tests: the dmvr program on whole scenes and on bad input, run as a user runs it.
+file(GLOB DMVR_SYSTEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(dmvr_system_tests ${DMVR_SYSTEM_TEST_SOURCES})
+target_link_libraries(dmvr_system_tests PRIVATE dmvr_model GTest::gtest_main)
+target_compile_definitions(dmvr_system_tests PRIVATE
+  DMVR_BIN="$<TARGET_FILE:dmvr>"
+  DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"
+  DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets")
+add_dependencies(dmvr_system_tests dmvr)
+gtest_discover_tests(dmvr_system_tests PROPERTIES TIMEOUT 600 LABELS system)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)
+endif()

@@ -1,0 +1,165 @@
+// The dmvr program as a user runs it: scenes render to images, statistics carry the DESIGN §6
+// keys, and bad command lines, scenes and files give one clear error, exit non-zero and
+// write nothing.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dmvr/image.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run(const std::string& args) {
+  const std::string cmd = std::string(DMVR_BIN) + " " + args + " 2>&1";
+  CommandResult r{-1, {}};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("dmvr_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write_scene(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  bool dir_is_empty_but(const std::string& keep) const {
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename() != keep) return false;
+    return true;
+  }
+  fs::path dir_;
+};
+
+const std::string kScenes = std::string(DMVR_ASSETS) + "/scenes/";
+
+const char* kSmallScene = R"({
+  "volume": {"synthetic": "sphere", "size": 24},
+  "camera": {"projection": "parallel", "width": 32, "height": 24},
+  "transfer_function": {"points": [[0, 0,0,0,0], [255, 1,1,1,1]]}
+})";
+
+TEST_F(Cli, RendersTheDefaultSceneWithStatistics) {
+  const CommandResult r = run("render " + kScenes + "default.json -o " + path("out.png") + " --stats " +
+                    path("stats.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const dmvr::Image im = dmvr::read_image(path("out.png"));
+  EXPECT_EQ(im.width, 256);
+  EXPECT_EQ(im.height, 256);
+  const auto stats = nlohmann::json::parse(std::ifstream(path("stats.json")));
+  for (const char* key : {"wall_seconds", "samples", "rays", "terminated_rays"})
+    EXPECT_TRUE(stats.contains(key)) << key;
+  EXPECT_EQ(stats["rays"], 256 * 256);
+  EXPECT_GT(stats["samples"].get<long>(), 0);
+  EXPECT_GT(stats["terminated_rays"].get<long>(), 0);
+  int lit = 0;
+  for (uint8_t v : im.rgb) lit += v > 0;
+  EXPECT_GT(lit, 1000) << "the phantom should be visible";
+}
+
+TEST_F(Cli, RendersEveryExampleScene) {
+  for (const auto& e : fs::directory_iterator(kScenes)) {
+    const std::string name = e.path().stem().string();
+    if (name.rfind("volume_", 0) != 0) continue;
+    SCOPED_TRACE(name);
+    const CommandResult r = run("render " + e.path().string() + " -o " + path(name + ".png"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const dmvr::Image im = dmvr::read_image(path(name + ".png"));
+    int lit = 0;
+    for (uint8_t v : im.rgb) lit += v > 8;
+    EXPECT_GT(lit, im.width * im.height / 50) << "almost black";
+  }
+}
+
+TEST_F(Cli, CompareWritesTheMetricsOfEveryPair) {
+  const std::string scene = write_scene("s.json", kSmallScene);
+  const CommandResult r = run("compare " + scene + " --models float,exact --json " + path("c.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto doc = nlohmann::json::parse(std::ifstream(path("c.json")));
+  ASSERT_EQ(doc["pairs"].size(), 1u);
+  for (const char* key : {"identical_fraction", "max_error", "psnr_db"})
+    EXPECT_TRUE(doc["pairs"][0].contains(key)) << key;
+  // Unshaded, the exact variants change nothing.
+  EXPECT_EQ(doc["pairs"][0]["identical_fraction"], 1.0);
+  EXPECT_TRUE(doc["pairs"][0]["psnr_db"].is_null());
+}
+
+TEST_F(Cli, CompareAgainstAReferenceImage) {
+  const std::string scene = write_scene("s.json", kSmallScene);
+  ASSERT_EQ(run("render " + scene + " -o " + path("ref.png")).status, 0);
+  const CommandResult r = run("compare " + scene + " --models float --reference " + path("ref.png") +
+                    " --json " + path("c.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto doc = nlohmann::json::parse(std::ifstream(path("c.json")));
+  EXPECT_EQ(doc["pairs"][0]["a"], "reference");
+  EXPECT_EQ(doc["pairs"][0]["max_error"], 0);
+}
+
+// Each bad input: exit status, the words the message must contain, and no output written.
+struct BadCase {
+  std::string name, scene_text, extra_args;
+  std::vector<std::string> message_words;
+};
+
+TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
+  const std::vector<BadCase> cases = {
+      {"unknown_key", R"({"volume": {"synthetic": "sphere"}, "camra": {}})", "", {"camra", "unknown key"}},
+      {"wrong_type", R"({"volume": {"synthetic": "sphere"}, "camera": {"width": "wide"}})", "",
+       {"camera.width", "integer"}},
+      {"out_of_range", R"({"volume": {"synthetic": "sphere"}, "camera": {"fov_deg": 200}})", "",
+       {"camera.fov_deg", "out of range"}},
+      {"bad_tf", R"({"volume": {"synthetic": "sphere"}, "transfer_function": {"points": [[0,0,0,0]]}})",
+       "", {"transfer_function.points[0]"}},
+      {"missing_volume_file", R"({"volume": {"file": "no_such.nhdr"}})", "", {"volume.file", "no_such.nhdr"}},
+      {"not_json", R"({"volume": )", "", {"s.json", "JSON"}},
+      {"no_volume", R"({"camera": {}})", "", {"volume"}},
+      {"unknown_model", kSmallScene, "--model quantum", {"--model", "quantum"}},
+      {"missing_dir", kSmallScene, "--stats /nonexistent/dir/s.json", {"/nonexistent/dir"}},
+  };
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string scene = write_scene("s.json", c.scene_text);
+    const CommandResult r = run("render " + scene + " -o " + path("out.png") + " " + c.extra_args);
+    EXPECT_NE(r.status, 0) << r.output;
+    for (const std::string& w : c.message_words)
+      EXPECT_NE(r.output.find(w), std::string::npos) << "message lacks '" << w << "': " << r.output;
+    EXPECT_TRUE(dir_is_empty_but("s.json")) << "output written despite the error";
+  }
+}
+
+TEST_F(Cli, BadCommandLinesAreUsageErrors) {
+  EXPECT_NE(run("").status, 0);
+  EXPECT_NE(run("render").status, 0);
+  EXPECT_NE(run("render " + kScenes + "default.json").status, 0) << "no -o";
+  EXPECT_NE(run("render " + kScenes + "default.json -o x.png --frobnicate").status, 0);
+  EXPECT_NE(run("paint " + kScenes + "default.json").status, 0);
+  const CommandResult missing = run("render " + path("absent.json") + " -o " + path("out.png"));
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.output.find("absent.json"), std::string::npos) << missing.output;
+}
+
+}  // namespace
