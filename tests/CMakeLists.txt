@@ -10,3 +10,4 @@ gtest_discover_tests(dmvr_model_tests PROPERTIES TIMEOUT 300 LABELS model
 
 add_subdirectory(unit)
 add_subdirectory(system)
+add_subdirectory(bench)
