@@ -1,0 +1,20 @@
+# Lint and synthesis checks (ctest labels "lint" and "synth"); resource reports go to
+# <build>/fpga/reports/<unit>.<family>.stat.txt/.json. The helpers are in cmake/DmvrVerilate.cmake.
+find_program(DMVR_VERILATOR verilator REQUIRED)
+
+add_test(NAME lint_hdl
+  COMMAND ${CMAKE_COMMAND} -DVERILATOR=${DMVR_VERILATOR} -DHDL_DIR=${CMAKE_SOURCE_DIR}/hdl
+          -P ${CMAKE_SOURCE_DIR}/hdl/lint/lint_hdl.cmake)
+add_test(NAME lint_hdl_style
+  COMMAND ${CMAKE_COMMAND} -DVERILATOR=${DMVR_VERILATOR} -DHDL_DIR=${CMAKE_SOURCE_DIR}/hdl
+          -DSTYLE=ON -P ${CMAKE_SOURCE_DIR}/hdl/lint/lint_hdl.cmake)
+set_tests_properties(lint_hdl lint_hdl_style PROPERTIES TIMEOUT 300 LABELS lint)
+
+# One synthesis per unit and family, at the unit's default parameters. Virtex (xcv) is the
+# family of VIZARD II; Yosys 0.23 marks it EXPERIMENTAL (and warns that it infers no shift
+# registers there), and maps RAM to RAMB4 block RAM, which cells_sim.v cannot simulate, so
+# netlist runs use xc7 only.
+dmvr_add_synth(dmvr_skid_buffer TOP dmvr_skid_buffer SOURCES hdl/common/dmvr_skid_buffer.sv)
+dmvr_add_synth(dmvr_fifo_sync TOP dmvr_fifo_sync SOURCES hdl/common/dmvr_fifo_sync.sv)
+dmvr_add_synth(dmvr_fifo_async TOP dmvr_fifo_async
+  SOURCES hdl/common/dmvr_sync_2ff.sv hdl/common/dmvr_fifo_async.sv)

@@ -1,0 +1,23 @@
+// dmvr::sim::Failure: what the harness throws when a simulation goes wrong (scoreboard mismatch,
+// watchdog, RTL assertion). The message starts with the unit's name and gives the cycle, so a
+// GoogleTest failure line says where to look; the test's printed seed repeats the run.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace dmvr::sim {
+
+class Failure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "<unit>: cycle <n>: <what>"
+[[noreturn]] void fail(const std::string& unit, std::uint64_t cycle, const std::string& what);
+
+// Hexadecimal text of a beat, for messages.
+std::string hex(std::uint64_t value);
+
+}  // namespace dmvr::sim
