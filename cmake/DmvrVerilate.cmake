@@ -191,7 +191,7 @@ function(dmvr_add_unit_test module)
   target_compile_options(${exe} PRIVATE -Wall -Wextra)
   target_compile_definitions(${exe} PRIVATE ${ut_DEFINITIONS})
   target_link_libraries(${exe} PRIVATE ${ut_LIBRARIES} dmvr_harness dmvr_model GTest::gtest_main)
-  gtest_discover_tests(${exe}
+  gtest_discover_tests(${exe} NO_PRETTY_VALUES
     PROPERTIES TIMEOUT ${ut_TIMEOUT} LABELS "${ut_LABELS}"
     DISCOVERY_TIMEOUT 30)
 endfunction()

@@ -5,7 +5,7 @@ target_link_libraries(dmvr_model_tests PRIVATE dmvr_model GTest::gtest_main)
 target_compile_definitions(dmvr_model_tests PRIVATE
   DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"
   DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets")
-gtest_discover_tests(dmvr_model_tests PROPERTIES TIMEOUT 300 LABELS model
+gtest_discover_tests(dmvr_model_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 300 LABELS model
   ENVIRONMENT "DMVR_DATA=${DMVR_SHARED_DATA}")
 
 add_subdirectory(unit)

@@ -7,7 +7,7 @@ target_compile_definitions(dmvr_system_tests PRIVATE
   DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"
   DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets")
 add_dependencies(dmvr_system_tests dmvr)
-gtest_discover_tests(dmvr_system_tests PROPERTIES TIMEOUT 600 LABELS system)
+gtest_discover_tests(dmvr_system_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 600 LABELS system)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)

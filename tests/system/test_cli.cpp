@@ -144,11 +144,26 @@ TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
     SCOPED_TRACE(c.name);
     const std::string scene = write_scene("s.json", c.scene_text);
     const CommandResult r = run("render " + scene + " -o " + path("out.png") + " " + c.extra_args);
-    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_EQ(r.status, c.name == "unknown_model" ? 105 : 1) << r.output;  // 105: CLI11 usage
     for (const std::string& w : c.message_words)
       EXPECT_NE(r.output.find(w), std::string::npos) << "message lacks '" << w << "': " << r.output;
     EXPECT_TRUE(dir_is_empty_but("s.json")) << "output written despite the error";
   }
+}
+
+TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
+  // 4x4x4 bytes promised, 10 delivered.
+  std::ofstream(path("bad.nhdr")) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\n"
+                                     "encoding: raw\ndata file: bad.raw\n";
+  std::ofstream(path("bad.raw")) << "0123456789";
+  const std::string scene = write_scene("s.json", R"({"volume": {"file": "bad.nhdr"}})");
+  const CommandResult r = run("render " + scene + " -o " + path("out.png") + " --stats " +
+                              path("stats.json"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("bad.nhdr"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("out.png")));
+  EXPECT_FALSE(fs::exists(path("stats.json")));
 }
 
 TEST_F(Cli, BadCommandLinesAreUsageErrors) {
