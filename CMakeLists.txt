@@ -23,6 +23,7 @@ set(DMVR_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH "shared real 
 enable_testing()
 include(GoogleTest)
 include(cmake/DmvrVerilate.cmake)
+include(cmake/DmvrConfigs.cmake)
 
 add_subdirectory(cpp_model)
 add_subdirectory(sim)

@@ -1,0 +1,21 @@
+// Loading and checking fixed-point configurations (hdl/configs/NAME.json):
+//   {"description": "...", "formats": {"dim_bits": 10, ...}}  every width present, no others.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "dmvr/formats.h"
+
+namespace dmvr {
+
+// The rules between widths (docs/interfaces.md §7); a dmvr::Error naming `where` and the rule.
+void validate_formats(const Formats& f, const std::string& where);
+
+// Parses and validates a configuration file; errors name the file and the key.
+Formats load_formats(const std::filesystem::path& file);
+
+// hdl/configs/NAME.json of this source tree; an error lists the configurations there.
+std::filesystem::path config_file(const std::string& name);
+
+}  // namespace dmvr
