@@ -1,8 +1,9 @@
 # dmvr_harness: the C++ side of every RTL simulation (unit tests and the dmvr program):
 # clocking and seeding of verilated models, run-time FST tracing, random stream drivers,
-# scoreboard, watchdog, multi-clock scheduler. Mostly header-only templates over the verilated
-# model class (include/dmvr/harness/*.h); the library holds the non-template parts. It needs
-# only Verilator's headers: the runtime comes with each verilated library (cmake/DmvrVerilate).
+# scoreboard, watchdog, multi-clock scheduler, stream-unit adaptor and test loop. Mostly
+# header-only templates over the verilated model class (include/dmvr/harness/*.h); the library
+# holds the non-template parts. It needs only Verilator's headers: the runtime comes with each
+# verilated library (cmake/DmvrVerilate).
 add_library(dmvr_harness STATIC src/harness.cpp)
 target_include_directories(dmvr_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(dmvr_harness SYSTEM PUBLIC

@@ -9,7 +9,7 @@
 #include <memory>
 #include <ostream>
 #include <string>
-#include <type_traits>
+#include <tuple>
 #include <vector>
 
 #include "Vdmvr_fifo_sync_w32_d16.h"
@@ -19,62 +19,35 @@
 #include "Vdmvr_fifo_sync_netlist.h"
 #endif
 #include "dmvr/harness/failure.h"
-#include "dmvr/harness/random.h"
-#include "dmvr/harness/scoreboard.h"
-#include "dmvr/harness/seed.h"
-#include "dmvr/harness/simulation.h"
 #include "dmvr/harness/stream.h"
-#include "dmvr/harness/watchdog.h"
+#include "dmvr/harness/stream_dut.h"
 #include "dmvr/stream_models.h"
+#include "unit_test.h"
 
 namespace {
 
-using dmvr::sim::Clocked;
-using dmvr::sim::Rng;
-using dmvr::sim::Scoreboard;
-using dmvr::sim::StreamSink;
-using dmvr::sim::StreamSource;
-using dmvr::sim::Watchdog;
+using dmvr::sim::check_port;
+using dmvr::sim::make_dut;
+using dmvr::sim::SinkScript;
+using dmvr::sim::StreamLog;
+using dmvr::sim::TrafficProfile;
+using dmvr::unit::Bench;
+using dmvr::unit::ParamName;
 
 constexpr const char* kUnit = "dmvr_fifo_sync";
 constexpr std::uint64_t kWatchdogCycles = 1000;
 
-// The unit's ports, whatever the verilated configuration.
-class FifoPorts {
+// The two streams and level_o.
+class FifoPorts : public dmvr::sim::StreamPorts {
  public:
-  virtual ~FifoPorts() = default;
-  // Drive the inputs for this cycle and let combinational logic settle.
-  virtual void drive(bool in_valid, std::uint64_t in_data, bool out_ready) = 0;
-  virtual bool in_ready() = 0;
-  virtual bool out_valid() = 0;
-  virtual std::uint64_t out_data() = 0;
   virtual unsigned level() = 0;
-  virtual void tick() = 0;
-  virtual void reset() = 0;
-  virtual std::uint64_t cycle() const = 0;
 };
 
-template <class Model>
-class FifoDut final : public FifoPorts {
+template <class V>
+class FifoDut final : public dmvr::sim::StreamDut<V, FifoPorts> {
  public:
-  FifoDut(const std::string& name, std::uint64_t seed)
-      : sim_(name, seed, dmvr::sim::TraceRequest::from_env(name)) {}
-  void drive(bool in_valid, std::uint64_t in_data, bool out_ready) override {
-    sim_->in_valid_i = in_valid;
-    sim_->in_data_i = static_cast<std::remove_reference_t<decltype(sim_->in_data_i)>>(in_data);
-    sim_->out_ready_i = out_ready;
-    sim_.eval();
-  }
-  bool in_ready() override { return sim_->in_ready_o; }
-  bool out_valid() override { return sim_->out_valid_o; }
-  std::uint64_t out_data() override { return sim_->out_data_o; }
-  unsigned level() override { return sim_->level_o; }
-  void tick() override { sim_.tick(); }
-  void reset() override { sim_.reset(); }
-  std::uint64_t cycle() const override { return sim_.cycle(); }
-
- private:
-  Clocked<Model> sim_;
+  using dmvr::sim::StreamDut<V, FifoPorts>::StreamDut;
+  unsigned level() override { return this->sim_->level_o; }
 };
 
 // One verilated configuration.
@@ -87,154 +60,57 @@ struct Point {
 
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
 
-template <class Model>
-std::unique_ptr<FifoPorts> make(const std::string& name, std::uint64_t seed) {
-  return std::make_unique<FifoDut<Model>>(name, seed);
-}
-
 const std::vector<Point> kPoints = {
-    {"rtl_w8_d2", 8, 2, &make<Vdmvr_fifo_sync_w8_d2>},
-    {"rtl_w32_d16", 32, 16, &make<Vdmvr_fifo_sync_w32_d16>},
-    {"rtl_w5_d64", 5, 64, &make<Vdmvr_fifo_sync_w5_d64>},
+    {"rtl_w8_d2", 8, 2, &make_dut<FifoDut<Vdmvr_fifo_sync_w8_d2>, FifoPorts>},
+    {"rtl_w32_d16", 32, 16, &make_dut<FifoDut<Vdmvr_fifo_sync_w32_d16>, FifoPorts>},
+    {"rtl_w5_d64", 5, 64, &make_dut<FifoDut<Vdmvr_fifo_sync_w5_d64>, FifoPorts>},
 #ifdef DMVR_NETLIST
-    {"netlist_xc7_w32_d16", 32, 16, &make<Vdmvr_fifo_sync_netlist>},
+    {"netlist_xc7_w32_d16", 32, 16, &make_dut<FifoDut<Vdmvr_fifo_sync_netlist>, FifoPorts>},
 #endif
 };
 
-struct Profile {
-  const char* name;
-  unsigned idle_percent;   // source
-  unsigned stall_percent;  // sink
-};
-
-void PrintTo(const Profile& profile, std::ostream* os) { *os << profile.name; }
-
-const std::vector<Profile> kProfiles = {
-    {"idle0_stall0", 0, 0},   {"idle0_stall50", 0, 50},  {"idle50_stall0", 50, 0},
-    {"idle30_stall30", 30, 30}, {"idle10_stall90", 10, 90}, {"idle90_stall10", 90, 10},
-};
-
-std::string current_test_name() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(info->test_suite_name()) + "." + info->name();
-}
-
-std::string unit_label(const Point& point) { return std::string(kUnit) + "[" + point.name + "]"; }
-
-void check(const std::string& unit, const FifoPorts& dut, const char* signal, std::uint64_t rtl,
-           std::uint64_t model) {
-  if (rtl != model) {
-    dmvr::sim::fail(unit, dut.cycle(),
-                    std::string(signal) + " = " + dmvr::sim::hex(rtl) + ", model says " +
-                        dmvr::sim::hex(model));
-  }
-}
-
-// What a run saw, for the tests' own checks.
 struct RunLog {
-  std::vector<std::uint64_t> in_cycles;   // cycle of each input beat
-  std::vector<std::uint64_t> out_cycles;  // cycle of each output beat
+  StreamLog stream;
   unsigned max_level = 0;
-  unsigned full_cycles = 0;  // cycles with in_ready low
 };
 
-// Send `beats` random beats through the dut and the model side by side. Before every edge the
-// dut's outputs must equal the model's; every output beat goes through the scoreboard.
-// `script(cycle, sink)` may override the sink (e.g. a deliberate long stall).
-template <class Script>
-RunLog run(const Point& point, const Profile& profile, unsigned beats, Script script) {
-  const std::string name = current_test_name();
-  const std::string unit = unit_label(point);
-  Rng rng(dmvr::sim::test_seed(name));
-  std::unique_ptr<FifoPorts> dut = point.make(name, rng.next());
+// `beats` random beats through the dut and the model, compared cycle by cycle (run_clocked),
+// level_o included.
+RunLog run(const Point& point, const TrafficProfile& profile, unsigned beats,
+           const SinkScript& script = {}) {
+  Bench<FifoPorts> bench(kUnit, point);
+  FifoPorts& dut = *bench.dut;
   dmvr::SyncFifoModel model(point.depth);
-  StreamSource source(rng, profile.idle_percent);
-  StreamSink sink(rng, profile.stall_percent);
-  Scoreboard<> scoreboard(unit);
-  Watchdog watchdog(unit, kWatchdogCycles);
+  dmvr::sim::StreamTraffic traffic(bench.label, bench.rng.next(), point.width, profile, beats,
+                                   kWatchdogCycles);
   RunLog log;
-
-  for (unsigned i = 0; i < beats; ++i) {
-    source.push(rng.bits(point.width));
-  }
-  dut->drive(false, 0, false);
-  dut->reset();
-  model.reset();
-
-  while (scoreboard.matched() < beats) {
-    script(dut->cycle(), sink);
-    const bool in_valid = source.valid();
-    const std::uint64_t in_data = source.data();
-    const bool out_ready = sink.ready();
-    dut->drive(in_valid, in_data, out_ready);
-
-    check(unit, *dut, "in_ready_o", dut->in_ready(), model.in_ready());
-    check(unit, *dut, "out_valid_o", dut->out_valid(), model.out_valid());
-    check(unit, *dut, "level_o", dut->level(), model.level());
-    if (model.out_valid()) {
-      check(unit, *dut, "out_data_o", dut->out_data(), model.out_data());
-    }
-    log.max_level = std::max(log.max_level, dut->level());
-    log.full_cycles += dut->in_ready() ? 0 : 1;
-
-    // The beats that move at this edge, from the dut's own handshake.
-    const std::uint64_t out_data = dut->out_data();
-    const bool in_moved = source.edge(dut->in_ready());
-    const bool out_moved = sink.edge(dut->out_valid());
-    model.edge(in_valid, in_data, out_ready);
-    if (in_moved) {
-      scoreboard.expect(in_data);
-      log.in_cycles.push_back(dut->cycle());
-    }
-    if (out_moved) {
-      scoreboard.observe(out_data, dut->cycle());
-      log.out_cycles.push_back(dut->cycle());
-    }
-    watchdog.cycle(dut->cycle(), in_moved || out_moved);
-    dut->tick();
-  }
-  // Drained: nothing left inside, nothing extra comes out.
-  for (int i = 0; i < 4; ++i) {
-    dut->drive(false, 0, true);
-    check(unit, *dut, "out_valid_o", dut->out_valid(), false);
-    check(unit, *dut, "level_o", dut->level(), 0);
-    dut->tick();
-  }
-  scoreboard.finish(dut->cycle());
-  EXPECT_EQ(source.pending(), 0u);
+  dmvr::sim::run_clocked(dut, model, traffic, script, [&] {
+    check_port(bench.label, dut.cycle(), "level_o", dut.level(), model.level());
+    log.max_level = std::max(log.max_level, dut.level());
+  });
+  log.stream = traffic.log();
   return log;
 }
 
-void no_script(std::uint64_t, StreamSink&) {}
-
-class FifoSyncRandom : public ::testing::TestWithParam<std::tuple<Point, Profile>> {};
+class FifoSyncRandom : public ::testing::TestWithParam<std::tuple<Point, TrafficProfile>> {};
 
 // Random idles and stalls: cycle-exact against the model, nothing lost or duplicated.
 TEST_P(FifoSyncRandom, MatchesModel) {
   const auto& [point, profile] = GetParam();
-  run(point, profile, 3000, no_script);
+  run(point, profile, 3000);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Sweep, FifoSyncRandom, ::testing::Combine(::testing::ValuesIn(kPoints),
-                                              ::testing::ValuesIn(kProfiles)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param).name) + "_" + std::get<1>(info.param).name;
-    });
+INSTANTIATE_TEST_SUITE_P(Sweep, FifoSyncRandom,
+                         ::testing::Combine(::testing::ValuesIn(kPoints),
+                                            ::testing::ValuesIn(dmvr::unit::kTrafficProfiles)),
+                         ParamName());
 
 class FifoSyncPoint : public ::testing::TestWithParam<Point> {};
 
 // No idles, no stalls: after one cycle of latency one beat per clock, in and out.
 TEST_P(FifoSyncPoint, FullThroughput) {
-  const Point& point = GetParam();
   const unsigned beats = 500;
-  const RunLog log = run(point, Profile{"none", 0, 0}, beats, no_script);
-  ASSERT_EQ(log.in_cycles.size(), beats);
-  ASSERT_EQ(log.out_cycles.size(), beats);
-  EXPECT_EQ(log.out_cycles.front(), log.in_cycles.front() + 1) << "latency";
-  EXPECT_EQ(log.in_cycles.back() - log.in_cycles.front(), beats - 1) << "input stalled";
-  EXPECT_EQ(log.out_cycles.back() - log.out_cycles.front(), beats - 1) << "output bubbles";
-  EXPECT_EQ(log.full_cycles, 0u);
+  dmvr::unit::expect_full_throughput(run(GetParam(), {"none", 0, 0}, beats).stream, beats, 1);
 }
 
 // The sink stops for a long time: the FIFO fills to exactly Depth, refuses input while full,
@@ -243,49 +119,47 @@ TEST_P(FifoSyncPoint, BackPressure) {
   const Point& point = GetParam();
   const std::uint64_t stall_from = 20;
   const std::uint64_t stall_to = stall_from + 4 * point.depth + 20;
-  const RunLog log = run(point, Profile{"busy", 0, 20}, 8 * point.depth + 100,
-                         [&](std::uint64_t cycle, StreamSink& sink) {
-                           sink.hold(cycle >= stall_from && cycle < stall_to);
-                         });
+  const RunLog log = run(point, {"busy", 0, 20}, 8 * point.depth + 100,
+                         dmvr::sim::stall_sink(stall_from, stall_to));
   EXPECT_EQ(log.max_level, point.depth);
-  EXPECT_GE(log.full_cycles, 2 * point.depth);
+  EXPECT_GE(log.stream.in_stalls, 2 * point.depth);
 }
 
 // Reset in the middle of traffic empties the FIFO; it then works normally.
 TEST_P(FifoSyncPoint, ResetWhileFull) {
   const Point& point = GetParam();
-  const std::string name = current_test_name();
-  const std::string unit = unit_label(point);
-  Rng rng(dmvr::sim::test_seed(name));
-  std::unique_ptr<FifoPorts> dut = point.make(name, rng.next());
-  StreamSource source(rng, 0);
+  Bench<FifoPorts> bench(kUnit, point);
+  FifoPorts& dut = *bench.dut;
+  const auto check = [&](const char* port, std::uint64_t rtl, std::uint64_t expected) {
+    check_port(bench.label, dut.cycle(), port, rtl, expected);
+  };
+  dmvr::sim::StreamSource source(bench.rng, 0);
   for (unsigned i = 0; i < point.depth + 3; ++i) {
-    source.push(rng.bits(point.width));
+    source.push(bench.rng.bits(point.width));
   }
-  dut->drive(false, 0, false);
-  dut->reset();
+  dut.drive(false, 0, false);
+  dut.reset();
   for (unsigned i = 0; i < point.depth + 3; ++i) {  // fill it, the sink never ready
-    dut->drive(source.valid(), source.data(), false);
-    source.edge(dut->in_ready());
-    dut->tick();
+    dut.drive(source.valid(), source.data(), false);
+    source.edge(dut.in_ready());
+    dut.tick();
   }
-  dut->drive(false, 0, false);
-  check(unit, *dut, "level_o", dut->level(), point.depth);
-  check(unit, *dut, "in_ready_o", dut->in_ready(), false);
-  dut->reset();
-  dut->drive(false, 0, true);
-  check(unit, *dut, "level_o", dut->level(), 0);
-  check(unit, *dut, "out_valid_o", dut->out_valid(), false);
-  check(unit, *dut, "in_ready_o", dut->in_ready(), true);
-  const std::uint64_t beat = rng.bits(point.width);
-  dut->drive(true, beat, true);
-  dut->tick();
-  dut->drive(false, 0, true);
-  check(unit, *dut, "out_valid_o", dut->out_valid(), true);
-  check(unit, *dut, "out_data_o", dut->out_data(), beat);
+  dut.drive(false, 0, false);
+  check("level_o", dut.level(), point.depth);
+  check("in_ready_o", dut.in_ready(), false);
+  dut.reset();
+  dut.drive(false, 0, true);
+  check("level_o", dut.level(), 0);
+  check("out_valid_o", dut.out_valid(), false);
+  check("in_ready_o", dut.in_ready(), true);
+  const std::uint64_t beat = bench.rng.bits(point.width);
+  dut.drive(true, beat, true);
+  dut.tick();
+  dut.drive(false, 0, true);
+  check("out_valid_o", dut.out_valid(), true);
+  check("out_data_o", dut.out_data(), beat);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sweep, FifoSyncPoint, ::testing::ValuesIn(kPoints),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Sweep, FifoSyncPoint, ::testing::ValuesIn(kPoints), ParamName());
 
 }  // namespace

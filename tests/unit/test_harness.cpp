@@ -22,6 +22,7 @@
 #include "dmvr/harness/seed.h"
 #include "dmvr/harness/simulation.h"
 #include "dmvr/harness/stream.h"
+#include "dmvr/harness/stream_dut.h"
 #include "dmvr/harness/watchdog.h"
 #include "dmvr/stream_models.h"
 
@@ -182,6 +183,19 @@ TEST(Models, AsyncFifoSeesWritesAfterSynchroniser) {
   }
   EXPECT_TRUE(m.out_valid());
   EXPECT_EQ(m.out_data(), 7u);
+}
+
+// run_clocked() compares every cycle: a FIFO of Depth 2 is a 2-beat queue, not a 3-beat one
+// (in_ready_o differs once two beats wait).
+TEST(RunClocked, CatchesModelMismatch) {
+  const auto run = [](unsigned capacity) {
+    dmvr::sim::StreamDut<Vdmvr_fifo_sync_w8_d2> dut("run_clocked", 1);
+    dmvr::StreamQueueModel model(capacity);
+    dmvr::sim::StreamTraffic traffic("u", 2, 8, {"busy", 30, 60}, 200, 100);
+    dmvr::sim::run_clocked(dut, model, traffic);
+  };
+  EXPECT_NO_THROW(run(2));
+  EXPECT_THROW(run(3), Failure);
 }
 
 // An RTL assertion turns into a Failure (InHold: data changed while valid waited).

@@ -20,4 +20,13 @@ class Failure : public std::runtime_error {
 // Hexadecimal text of a beat, for messages.
 std::string hex(std::uint64_t value);
 
+// fail() unless a dut output equals what the model predicts:
+// "<port> = <rtl>, model says <model><detail>".
+inline void check_port(const std::string& unit, std::uint64_t cycle, const char* port,
+                       std::uint64_t rtl, std::uint64_t model, const std::string& detail = {}) {
+  if (rtl != model) {
+    fail(unit, cycle, std::string(port) + " = " + hex(rtl) + ", model says " + hex(model) + detail);
+  }
+}
+
 }  // namespace dmvr::sim
