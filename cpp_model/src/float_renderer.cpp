@@ -1,10 +1,7 @@
 #include "dmvr/float_renderer.h"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
@@ -172,42 +169,12 @@ uint8_t to_pixel(double c) {
 }
 
 RenderResult FloatRenderer::render(const Progress& progress, unsigned threads) const {
-  const auto start = std::chrono::steady_clock::now();
-  const int w = view_.width, h = view_.height;
-  RenderResult result{Image(w, h), {}};
-  std::vector<uint64_t> row_samples(h, 0), row_terminated(h, 0);
-  std::atomic<int> next_row{0}, rows_done{0};
-
-  auto worker = [&] {
-    for (int y; (y = next_row.fetch_add(1)) < h;) {
-      for (int x = 0; x < w; ++x) {
-        const RayResult r = cast(x, y);
-        uint8_t* px = result.image.pixel(x, y);
-        for (int c = 0; c < 3; ++c) px[c] = to_pixel(r.rgba[c]);
-        row_samples[y] += r.samples;
-        row_terminated[y] += r.terminated;
-      }
-      rows_done.fetch_add(1);
-    }
-  };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned i = 0; i < threads; ++i) pool.emplace_back(worker);
-  while (progress && rows_done.load() < h) {
-    progress(rows_done.load(), h);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (auto& t : pool) t.join();
-  if (progress) progress(h, h);
-
-  result.stats.rays = static_cast<uint64_t>(w) * h;
-  for (int y = 0; y < h; ++y) {
-    result.stats.samples += row_samples[y];
-    result.stats.terminated_rays += row_terminated[y];
-  }
-  result.stats.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return render_frame(view_.width, view_.height, threads, progress, [this](int x, int y) {
+    const RayResult r = cast(x, y);
+    PixelResult p{{to_pixel(r.rgba[0]), to_pixel(r.rgba[1]), to_pixel(r.rgba[2])},
+                  static_cast<uint64_t>(r.samples), r.terminated};
+    return p;
+  });
 }
 
 }  // namespace dmvr

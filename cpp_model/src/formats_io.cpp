@@ -28,6 +28,12 @@ void validate_formats(const Formats& f, const std::string& where) {
           "density_bits + 3 * gradient_bits must fit the 32-bit voxel word");
   require(f.accum_bits >= std::max(f.color_bits, f.alpha_bits),
           "accum_bits must be at least color_bits and alpha_bits");
+  require(f.weight_bits <= f.pos_frac, "weight_bits must be at most pos_frac");
+  require(f.normal_frac <= f.rsqrt_frac, "normal_frac must be at most rsqrt_frac");
+  require(f.spec_index_bits <= f.normal_frac, "spec_index_bits must be at most normal_frac");
+  require(f.rsqrt_frac + f.pos_frac <= 56, "rsqrt_frac + pos_frac must be at most 56");
+  require(f.dir_frac + f.rsqrt_frac <= 56, "dir_frac + rsqrt_frac must be at most 56");
+  require(f.color_bits <= 2 * f.normal_frac, "color_bits must be at most 2 * normal_frac");
 }
 
 Formats load_formats(const std::filesystem::path& file) {

@@ -19,6 +19,12 @@ package dmvr_fixed_pkg;
   localparam int unsigned COLOR_BITS /*verilator public*/ = 8;
   localparam int unsigned ALPHA_BITS /*verilator public*/ = 12;
   localparam int unsigned ACCUM_BITS /*verilator public*/ = 16;
+  localparam int unsigned DIR_FRAC /*verilator public*/ = 22;
+  localparam int unsigned RSQRT_FRAC /*verilator public*/ = 28;
+  localparam int unsigned RSQRT_SEED_BITS /*verilator public*/ = 8;
+  localparam int unsigned NEWTON_STEPS /*verilator public*/ = 2;
+  localparam int unsigned NORMAL_FRAC /*verilator public*/ = 14;
+  localparam int unsigned SPEC_INDEX_BITS /*verilator public*/ = 8;
 
   // The operations work on 64-bit signed values; their C++ twins (same names) state the
   // operand ranges in which neither side overflows. Shift amounts are constants where the

@@ -1,6 +1,6 @@
 // dmvr: one program that drives every model (DESIGN §6).
-//   dmvr render SCENE -o OUT.png [--model NAME] [--stats STATS.json]
-//   dmvr compare SCENE [--models A,B,...] [--reference IMAGE] [--json OUT.json]
+//   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json]
+//   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 // Bad input of any kind is one "dmvr: error: ..." line and exit status 1, before any output
 // file is written; usage errors exit with CLI11's status and message.
 #include <unistd.h>
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dmvr/error.h"
+#include "dmvr/formats_io.h"
 #include "dmvr/image.h"
 #include "dmvr/metrics.h"
 #include "dmvr/scene.h"
@@ -55,8 +56,10 @@ void write_json(const json& doc, const fs::path& file) {
   fs::rename(partial, file);
 }
 
-json stats_json(const dmvr::RenderStats& s, const std::string& model, const dmvr::Scene& scene) {
+json stats_json(const dmvr::RenderStats& s, const std::string& model, const std::string& config,
+                const dmvr::Scene& scene) {
   return {{"model", model},
+          {"config", config},
           {"scene", scene.path.string()},
           {"width", scene.camera.width},
           {"height", scene.camera.height},
@@ -77,27 +80,30 @@ json difference_json(const std::string& a, const std::string& b, const dmvr::Ima
 }
 
 struct RenderArgs {
-  std::string scene, output, model = "float", stats;
+  std::string scene, output, model = "float", config = "default", stats;
 };
 
 int run_render(const RenderArgs& args) {
+  const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(args.config));
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   check_writable_location(args.output, "image");
   if (!args.stats.empty()) check_writable_location(args.stats, "statistics");
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   const dmvr::RenderResult r =
-      dmvr::run_model(args.model, scene, volume, terminal_progress(args.model));
+      dmvr::run_model(args.model, scene, volume, formats, terminal_progress(args.model));
   dmvr::write_png(r.image, args.output);
-  if (!args.stats.empty()) write_json(stats_json(r.stats, args.model, scene), args.stats);
+  if (!args.stats.empty())
+    write_json(stats_json(r.stats, args.model, args.config, scene), args.stats);
   return 0;
 }
 
 struct CompareArgs {
-  std::string scene, reference, json_out;
+  std::string scene, config = "default", reference, json_out;
   std::vector<std::string> models;
 };
 
 int run_compare(const CompareArgs& args) {
+  const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(args.config));
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   if (!args.json_out.empty()) check_writable_location(args.json_out, "comparison");
   const std::vector<std::string> models = args.models.empty() ? dmvr::model_names() : args.models;
@@ -114,8 +120,8 @@ int run_compare(const CompareArgs& args) {
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   json stats = json::object();
   for (const std::string& m : models) {
-    dmvr::RenderResult r = dmvr::run_model(m, scene, volume, terminal_progress(m));
-    stats[m] = stats_json(r.stats, m, scene);
+    dmvr::RenderResult r = dmvr::run_model(m, scene, volume, formats, terminal_progress(m));
+    stats[m] = stats_json(r.stats, m, args.config, scene);
     images.emplace_back(m, std::move(r.image));
   }
   json pairs = json::array();
@@ -144,6 +150,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("-o,--output", render.output, "output PNG")->required();
   render_cmd->add_option("--model", render.model, "model to run")
       ->check(CLI::IsMember(dmvr::model_names()));
+  render_cmd->add_option("--config", render.config,
+                         "fixed-point configuration (hdl/configs/NAME.json)");
   render_cmd->add_option("--stats", render.stats, "write frame statistics (JSON)");
 
   CompareArgs compare;
@@ -153,6 +161,8 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--models", compare.models, "comma-separated models (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(dmvr::model_names()));
+  compare_cmd->add_option("--config", compare.config,
+                          "fixed-point configuration (hdl/configs/NAME.json)");
   compare_cmd->add_option("--reference", compare.reference,
                           "an outside image to compare every model with");
   compare_cmd->add_option("--json", compare.json_out, "write the comparison (JSON)");

@@ -1,21 +1,26 @@
 #include "models.h"
 
 #include "dmvr/error.h"
+#include "dmvr/fixed_renderer.h"
 
 namespace dmvr {
 
 const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names = {"float", "exact"};
+  static const std::vector<std::string> names = {"float", "exact", "fixed"};
   return names;
 }
 
 RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,
-                       const Progress& progress) {
+                       const Formats& formats, const Progress& progress) {
   if (name == "float" || name == "exact") {
     Scene s = scene;
     if (name == "exact") s.exact = {.per_ray_view = true, .analytic_specular = true};
     const FloatVolume fv = prepare_float_volume(volume, s.volume.gradient);
     return FloatRenderer(s, fv).render(progress);
+  }
+  if (name == "fixed") {
+    const FixedVolume fv = prepare_fixed_volume(volume, scene.volume.gradient, formats);
+    return FixedRenderer(scene, volume, fv, formats).render(progress);
   }
   throw Error("unknown model '" + name + "'");
 }

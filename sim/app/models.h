@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dmvr/float_renderer.h"
+#include "dmvr/formats.h"
 #include "dmvr/scene.h"
 #include "dmvr/volume.h"
 
@@ -14,8 +15,9 @@ namespace dmvr {
 // float: the hardware's algorithm in double precision.
 // exact: float with every exact switch on (per-ray view vector, analytic specular power), so
 //        `compare --models float,exact` measures the hardware's approximations alone.
+// fixed: the bit-exact integer model of the hardware, in the widths of `formats`.
 const std::vector<std::string>& model_names();
 RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,
-                       const Progress& progress);
+                       const Formats& formats, const Progress& progress);
 
 }  // namespace dmvr

@@ -257,7 +257,8 @@ TEST(FloatRenderer, LightingMatchesPhongAndTheTableIsClose) {
     const glm::dvec3 table = l.shade(colour, g, light, view);
     worst_table_error = std::max(worst_table_error, glm::length(table - exact));
   }
-  // Linear interpolation of x^20 on 256 entries: error below n(n-1)/8·h² ≈ 7.3e-4, times ks.
+  // Linear interpolation of x^20 on 257 entries (h = 1/256): error below n(n-1)/8·h² ≈ 7.3e-4,
+  // times ks.
   EXPECT_LT(worst_table_error, 0.3 * 7.3e-4 * std::sqrt(3.0));
   // Below the threshold: ambient only.
   l.analytic_specular = true;

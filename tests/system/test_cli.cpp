@@ -108,6 +108,18 @@ TEST_F(Cli, CompareWritesTheMetricsOfEveryPair) {
   EXPECT_TRUE(doc["pairs"][0]["psnr_db"].is_null());
 }
 
+TEST_F(Cli, FixedModelInAConfiguration) {
+  const std::string scene = write_scene("s.json", kSmallScene);
+  const CommandResult r = run("compare " + scene + " --models fixed,float --config narrow --json " +
+                              path("c.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto doc = nlohmann::json::parse(std::ifstream(path("c.json")));
+  EXPECT_EQ(doc["stats"]["fixed"]["config"], "narrow");
+  EXPECT_GT(doc["pairs"][0]["psnr_db"].get<double>(), 30.0);
+  ASSERT_EQ(run("render " + scene + " --model fixed -o " + path("f.png")).status, 0);
+  EXPECT_EQ(dmvr::read_image(path("f.png")).width, 32);
+}
+
 TEST_F(Cli, CompareAgainstAReferenceImage) {
   const std::string scene = write_scene("s.json", kSmallScene);
   ASSERT_EQ(run("render " + scene + " -o " + path("ref.png")).status, 0);
@@ -139,6 +151,7 @@ TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
       {"no_volume", R"({"camera": {}})", "", {"volume"}},
       {"unknown_model", kSmallScene, "--model quantum", {"--model", "quantum"}},
       {"missing_dir", kSmallScene, "--stats /nonexistent/dir/s.json", {"/nonexistent/dir"}},
+      {"unknown_config", kSmallScene, "--model fixed --config huge", {"'huge'", "narrow"}},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.name);

@@ -5,12 +5,12 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "dmvr/image.h"
+#include "dmvr/render_frame.h"
 #include "dmvr/scene.h"
 #include "dmvr/transfer_function.h"
 #include "dmvr/view.h"
@@ -48,25 +48,14 @@ struct Lighting {
   glm::dvec3 shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 light,
                    glm::dvec3 view) const;
 };
-inline constexpr int kSpecularTableSize = 256;
+// 2^8 + 1 entries, as the fixed model's default (spec_index_bits = 8, docs/interfaces.md §8.6).
+inline constexpr int kSpecularTableSize = 257;
 
 struct RayResult {
   double rgba[4] = {0, 0, 0, 0};  // premultiplied colour and accumulated opacity
   int64_t samples = 0;            // composited (every lattice sample for MIP)
   bool terminated = false;        // stopped by early ray termination before its last sample
 };
-
-struct RenderStats {
-  double wall_seconds = 0.0;
-  uint64_t rays = 0, samples = 0, terminated_rays = 0;
-};
-
-struct RenderResult {
-  Image image;
-  RenderStats stats;
-};
-
-using Progress = std::function<void(int rows_done, int rows)>;
 
 class FloatRenderer {
  public:

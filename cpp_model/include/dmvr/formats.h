@@ -6,16 +6,22 @@
 namespace dmvr {
 
 // The one list of widths: key (JSON and C++), package constant, smallest and largest value.
-#define DMVR_FORMAT_FIELDS(X)          \
-  X(dim_bits, DIM_BITS, 1, 12)         \
-  X(pos_int, POS_INT, 3, 16)           \
-  X(pos_frac, POS_FRAC, 4, 30)         \
-  X(weight_bits, WEIGHT_BITS, 1, 16)   \
-  X(density_bits, DENSITY_BITS, 1, 16) \
-  X(gradient_bits, GRADIENT_BITS, 2, 12) \
-  X(color_bits, COLOR_BITS, 1, 16)     \
-  X(alpha_bits, ALPHA_BITS, 1, 16)     \
-  X(accum_bits, ACCUM_BITS, 1, 30)
+#define DMVR_FORMAT_FIELDS(X)                 \
+  X(dim_bits, DIM_BITS, 1, 12)                \
+  X(pos_int, POS_INT, 3, 16)                  \
+  X(pos_frac, POS_FRAC, 4, 30)                \
+  X(weight_bits, WEIGHT_BITS, 1, 16)          \
+  X(density_bits, DENSITY_BITS, 1, 16)        \
+  X(gradient_bits, GRADIENT_BITS, 2, 12)      \
+  X(color_bits, COLOR_BITS, 1, 16)            \
+  X(alpha_bits, ALPHA_BITS, 1, 16)            \
+  X(accum_bits, ACCUM_BITS, 1, 30)            \
+  X(dir_frac, DIR_FRAC, 8, 26)                \
+  X(rsqrt_frac, RSQRT_FRAC, 12, 28)           \
+  X(rsqrt_seed_bits, RSQRT_SEED_BITS, 3, 12)  \
+  X(newton_steps, NEWTON_STEPS, 0, 4)         \
+  X(normal_frac, NORMAL_FRAC, 6, 24)          \
+  X(spec_index_bits, SPEC_INDEX_BITS, 2, 12)
 
 struct Formats {
 #define DMVR_FORMAT_MEMBER(key, constant, lo, hi) int key = 0;
@@ -35,6 +41,12 @@ inline constexpr Formats kDefaultFormats = {
     .color_bits = 8,
     .alpha_bits = 12,
     .accum_bits = 16,
+    .dir_frac = 22,
+    .rsqrt_frac = 28,
+    .rsqrt_seed_bits = 8,
+    .newton_steps = 2,
+    .normal_frac = 14,
+    .spec_index_bits = 8,
 };
 
 }  // namespace dmvr

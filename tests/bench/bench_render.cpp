@@ -1,0 +1,62 @@
+// Model throughput at the example scenes' 256x256, one thread and two:
+//   build/bin/dmvr_bench_render [--benchmark_filter=fixed]
+// Wall time per frame and samples per second (counter "samples_per_s"; per core = divided by
+// the thread count given as the benchmark's argument).
+#include <benchmark/benchmark.h>
+
+#include <functional>
+#include <string>
+
+#include "dmvr/fixed_renderer.h"
+#include "dmvr/float_renderer.h"
+#include "dmvr/formats.h"
+#include "dmvr/scene.h"
+#include "dmvr/scene_volume.h"
+
+namespace {
+
+void report(benchmark::State& state, const std::function<dmvr::RenderResult(unsigned)>& frame) {
+  uint64_t samples = 0;
+  for (auto _ : state) {
+    const dmvr::RenderResult r = frame(static_cast<unsigned>(state.range(0)));
+    samples += r.stats.samples;
+    benchmark::DoNotOptimize(r.image.rgb.data());
+  }
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+}
+
+dmvr::Scene scene_named(const std::string& name) {
+  return dmvr::load_scene(std::string(DMVR_ASSETS) + "/scenes/" + name);
+}
+
+void float_model(benchmark::State& state, const std::string& name) {
+  const dmvr::Scene scene = scene_named(name);
+  const dmvr::Volume volume = dmvr::load_scene_volume(scene);
+  const dmvr::FloatVolume fv = dmvr::prepare_float_volume(volume, scene.volume.gradient);
+  const dmvr::FloatRenderer renderer(scene, fv);
+  report(state, [&](unsigned threads) { return renderer.render({}, threads); });
+}
+
+void fixed_model(benchmark::State& state, const std::string& name) {
+  const dmvr::Scene scene = scene_named(name);
+  const dmvr::Volume volume = dmvr::load_scene_volume(scene);
+  const dmvr::FixedVolume xv =
+      dmvr::prepare_fixed_volume(volume, scene.volume.gradient, dmvr::kDefaultFormats);
+  const dmvr::FixedRenderer renderer(scene, volume, xv, dmvr::kDefaultFormats);
+  report(state, [&](unsigned threads) { return renderer.render({}, threads); });
+}
+
+#define DMVR_BENCH(model, label, file)                                                  \
+  BENCHMARK_CAPTURE(model, label, std::string(file))                                    \
+      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+DMVR_BENCH(float_model, neghip_persp, "volume_neghip_persp.json")
+DMVR_BENCH(float_model, headsq_mip, "volume_headsq_mip.json")
+DMVR_BENCH(fixed_model, neghip_persp, "volume_neghip_persp.json")
+DMVR_BENCH(fixed_model, headsq_mip, "volume_headsq_mip.json")
+DMVR_BENCH(float_model, default, "default.json")
+DMVR_BENCH(fixed_model, default, "default.json")
+
+}  // namespace
+
+BENCHMARK_MAIN();
