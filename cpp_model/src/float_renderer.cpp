@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "dmvr/fixed/host_setup.h"
 #include "dmvr/gradient.h"
 
 namespace dmvr {
@@ -102,20 +103,38 @@ glm::dvec3 Lighting::shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 li
                   glm::dvec3(1.0));
 }
 
-FloatRenderer::FloatRenderer(const Scene& scene, const FloatVolume& fv)
+std::vector<double> specular_table(double shininess, int index_bits) {
+  std::vector<double> table((std::size_t{1} << index_bits) + 1);
+  for (std::size_t i = 0; i < table.size(); ++i)
+    table[i] = std::pow(std::ldexp(double(i), -index_bits), shininess);
+  return table;
+}
+
+FloatRenderer::FloatRenderer(const Scene& scene, const FloatVolume& fv, const Formats& hardware)
     : scene_(scene),
       fv_(fv),
       view_(make_view(scene.camera, *fv.volume)),
-      tf_(scene.transfer_function, fv.volume->max_stored()) {
+      tf_(scene.transfer_function, fv.volume->max_stored()),
+      table_(tf_, hardware.density_bits, density_shift(*fv.volume, hardware), scene.step,
+             scene.mode == RenderMode::mip),
+      interpolate_table_(hardware.tf_frac_bits > 0) {
   const Volume& v = *fv.volume;
   step_world_ = scene.step * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
   lighting_.spec = scene.shading;
   lighting_.analytic_specular = scene.exact.analytic_specular;
-  lighting_.specular_table.resize(kSpecularTableSize);
-  for (int i = 0; i < kSpecularTableSize; ++i)
-    lighting_.specular_table[i] =
-        std::pow(double(i) / (kSpecularTableSize - 1), scene.shading.shininess);
+  lighting_.specular_table = specular_table(scene.shading.shininess, hardware.spec_index_bits);
   light_dir_ = scene.shading.light_dir ? glm::normalize(*scene.shading.light_dir) : glm::dvec3(0);
+}
+
+Rgba FloatRenderer::classify(double density, double previous) const {
+  const bool mip = scene_.mode == RenderMode::mip;
+  if (!scene_.intervals.empty())
+    return classify_intervals(scene_.intervals, std::min(density, previous),
+                              std::max(density, previous), scene_.step, mip);
+  if (!scene_.exact.transfer_function) return table_.lookup(density, interpolate_table_);
+  Rgba c = tf_(density);
+  if (!mip) c[3] = correct_opacity(c[3], scene_.step);
+  return c;
 }
 
 RayResult FloatRenderer::cast(int px, int py) const {
@@ -133,7 +152,7 @@ RayResult FloatRenderer::cast(int px, int py) const {
     for (int64_t k = range.first; k <= range.last; ++k)
       largest = std::max(largest, sample_density(fv_, voxel_pos(k)));
     r.samples = range.count();
-    const Rgba c = tf_(largest);
+    const Rgba c = classify(largest, largest);
     for (int i = 0; i < 3; ++i) r.rgba[i] = c[i] * c[3];
     r.rgba[3] = c[3];
     return r;
@@ -142,15 +161,22 @@ RayResult FloatRenderer::cast(int px, int py) const {
   const glm::dvec3 view_vec = scene_.exact.per_ray_view ? -ray.direction : -view_.forward;
   const glm::dvec3 light = scene_.shading.light_dir ? light_dir_ : view_vec;
   double acc[4] = {0, 0, 0, 0};
+  double previous = 0.0;
   for (int64_t k = range.first; k <= range.last; ++k) {
     const glm::dvec3 p = voxel_pos(k);
-    const Rgba c = tf_(sample_density(fv_, p));
-    const double alpha = correct_opacity(c[3], scene_.step);
+    const double density = sample_density(fv_, p);
+    const Rgba c = classify(density, k == range.first ? density : previous);
+    previous = density;
     ++r.samples;
+    double alpha = c[3];
+    glm::dvec3 gradient{0.0};
+    if (alpha > 0.0 && (scene_.shading.enabled || scene_.gradient_modulation)) {
+      gradient = sample_gradient(fv_, p);
+      alpha *= modulation(scene_.gradient_modulation, glm::length(gradient));
+    }
     if (alpha > 0.0) {
       glm::dvec3 colour{c[0], c[1], c[2]};
-      if (scene_.shading.enabled)
-        colour = lighting_.shade(colour, sample_gradient(fv_, p), light, view_vec);
+      if (scene_.shading.enabled) colour = lighting_.shade(colour, gradient, light, view_vec);
       const double weight = (1.0 - acc[3]) * alpha;
       for (int i = 0; i < 3; ++i) acc[i] += weight * colour[i];
       acc[3] += weight;

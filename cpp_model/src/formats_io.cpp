@@ -34,6 +34,7 @@ void validate_formats(const Formats& f, const std::string& where) {
   require(f.rsqrt_frac + f.pos_frac <= 56, "rsqrt_frac + pos_frac must be at most 56");
   require(f.dir_frac + f.rsqrt_frac <= 56, "dir_frac + rsqrt_frac must be at most 56");
   require(f.color_bits <= 2 * f.normal_frac, "color_bits must be at most 2 * normal_frac");
+  require(f.tf_frac_bits <= f.weight_bits, "tf_frac_bits must be at most weight_bits");
 }
 
 Formats load_formats(const std::filesystem::path& file) {

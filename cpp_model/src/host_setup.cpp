@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "dmvr/error.h"
+#include "dmvr/float_renderer.h"
 #include "dmvr/fixed/voxel_word.h"
 #include "dmvr/gradient.h"
 #include "dmvr/fixed_ops.h"
@@ -29,11 +30,15 @@ Vec3i to_fixed(glm::dvec3 v, int frac) {
 
 }  // namespace
 
+int density_shift(const Volume& volume, const Formats& f) {
+  const uint16_t vmax = *std::max_element(volume.voxels.begin(), volume.voxels.end());
+  return std::max(0, bit_length(vmax) - f.density_bits);
+}
+
 VoxelMapping voxel_mapping(const Volume& volume, const std::vector<glm::dvec3>& gradients,
                            const Formats& f) {
   VoxelMapping m;
-  const uint16_t vmax = *std::max_element(volume.voxels.begin(), volume.voxels.end());
-  m.density_shift = std::max(0, bit_length(vmax) - f.density_bits);
+  m.density_shift = density_shift(volume, f);
   double gmax = 0.0;
   for (const glm::dvec3& g : gradients)
     gmax = std::max({gmax, std::abs(g.x), std::abs(g.y), std::abs(g.z)});
@@ -137,19 +142,46 @@ FrameRegisters make_frame_registers(const Scene& scene, const Volume& volume,
                                       mapping.gradient_exponent + f.weight_bits);
   r.grad_thresh2 = static_cast<int64_t>(std::min(std::ceil(threshold * threshold), 0x1p62));
 
-  const TransferFunction tf(scene.transfer_function, volume.max_stored());
-  r.tf.resize(std::size_t{1} << f.density_bits);
-  for (std::size_t j = 0; j < r.tf.size(); ++j) {
-    const Rgba c = tf(std::ldexp(double(j), mapping.density_shift));
-    const double alpha = r.mip ? c[3] : correct_opacity(c[3], scene.step);
-    r.tf[j] = {to_fixed(c[0], f.color_bits), to_fixed(c[1], f.color_bits),
-               to_fixed(c[2], f.color_bits), to_fixed(alpha, f.alpha_bits)};
+  auto entry = [&](const Rgba& c) -> TfEntry {
+    return {to_fixed(c[0], f.color_bits), to_fixed(c[1], f.color_bits),
+            to_fixed(c[2], f.color_bits), to_fixed(c[3], f.alpha_bits)};
+  };
+  const TransferTable table(TransferFunction(scene.transfer_function, volume.max_stored()),
+                            f.density_bits, mapping.density_shift, scene.step, r.mip);
+  for (const Rgba& c : table.entries()) r.tf.push_back(entry(c));
+
+  // Interval bounds in interpolated-density units, saturated just above the largest density.
+  r.intervals = !scene.intervals.empty();
+  r.interval_count = static_cast<int>(scene.intervals.size());
+  const double per_stored = std::ldexp(1.0, f.weight_bits - mapping.density_shift);
+  const int64_t above_all = ((int64_t{1} << f.density_bits) - 1) * (int64_t{1} << f.weight_bits) + 1;
+  for (std::size_t i = 0; i < scene.intervals.size(); ++i) {
+    const ClassInterval& in = scene.intervals[i];
+    r.interval[i].lo = std::min<int64_t>(above_all, std::llround(in.lo * per_stored));
+    r.interval[i].hi = std::min<int64_t>(above_all, std::llround(in.hi * per_stored));
+    r.interval[i].rgba = entry(classify_intervals({in}, in.lo, in.lo, scene.step, r.mip));
   }
-  r.spec.resize((std::size_t{1} << f.spec_index_bits) + 1);
-  for (std::size_t i = 0; i < r.spec.size(); ++i)
-    r.spec[i] = to_fixed(std::pow(std::ldexp(double(i), -f.spec_index_bits),
-                                  scene.shading.shininess),
-                         f.normal_frac);
+
+  // Gradient-magnitude modulation: m = (|g| - LO)·GAIN·2^-SHIFT in u.NF, |g| in gradient units.
+  if (scene.gradient_modulation) {
+    const GradientModulation& gm = *scene.gradient_modulation;
+    const int units = mapping.gradient_exponent + f.weight_bits;
+    const int64_t beyond_all = int64_t{1} << (f.gradient_bits + f.weight_bits + 2);
+    const double range = std::ldexp(gm.high - gm.low, units);
+    r.gmod = true;
+    r.gmod_lo = std::min<int64_t>(beyond_all, std::llround(std::ldexp(gm.low, units)));
+    constexpr int64_t kGainLimit = int64_t{1} << 20;
+    constexpr int kMaxShift = 40;
+    r.gmod_shift = kMaxShift;  // the largest shift whose gain fits 20 bits
+    while (r.gmod_shift > 0 &&
+           std::llround(std::ldexp(1.0, f.normal_frac + r.gmod_shift) / range) >= kGainLimit)
+      --r.gmod_shift;
+    r.gmod_gain = std::min<int64_t>(kGainLimit - 1,
+                           std::llround(std::ldexp(1.0, f.normal_frac + r.gmod_shift) / range));
+  }
+
+  for (double s : specular_table(scene.shading.shininess, f.spec_index_bits))
+    r.spec.push_back(to_fixed(s, f.normal_frac));
   r.rsqrt_seed = make_rsqrt_seed(f);
   return r;
 }

@@ -229,24 +229,48 @@ void read_camera(ObjectReader r, CameraSpec& c) {
   r.finish();
 }
 
-void read_transfer_function(ObjectReader r, std::vector<TransferPoint>& points) {
-  const json* list = r.take("points");
-  if (!list) r.fail("needs \"points\"");
-  const std::string at = r.key_path("points");
+// [x0, x1, ...] of `size` numbers, each checked against its range.
+std::vector<double> numbers(const ObjectReader& r, const json& v, const std::string& at,
+                            const std::vector<std::pair<double, double>>& ranges,
+                            const char* shape) {
+  if (!v.is_array() || v.size() != ranges.size()) r.fail_at(at, std::string("expected ") + shape);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    out.push_back(r.number_value(v[i], at + "[" + std::to_string(i) + "]", ranges[i].first,
+                                 ranges[i].second, false, false));
+  return out;
+}
+
+void read_transfer_function(ObjectReader r, Scene& scene) {
+  const bool has_points = r.has("points"), has_intervals = r.has("intervals");
+  if (has_points == has_intervals) r.fail("give exactly one of \"points\" and \"intervals\"");
+  const std::string list_key = has_points ? "points" : "intervals";
+  const json* list = r.take(list_key);
+  const std::string at = r.key_path(list_key);
   if (!list->is_array() || list->empty()) r.fail_at(at, "expected a non-empty array");
+  if (has_intervals && list->size() > std::size_t{kMaxClassIntervals})
+    r.fail_at(at, "at most " + std::to_string(kMaxClassIntervals) + " intervals");
+  const std::pair<double, double> density{0.0, 65535.0}, unit{0.0, 1.0};
   for (std::size_t i = 0; i < list->size(); ++i) {
-    const json& p = (*list)[i];
     const std::string pat = at + "[" + std::to_string(i) + "]";
-    if (!p.is_array() || p.size() != 5)
-      r.fail_at(pat, "expected [density, r, g, b, a]");
-    TransferPoint tp{};
-    tp.density = r.number_value(p[0], pat + "[0]", 0.0, 65535.0, false, false);
-    for (int c = 0; c < 4; ++c)
-      tp.rgba[c] = r.number_value(p[c + 1], pat + "[" + std::to_string(c + 1) + "]", 0.0, 1.0,
-                                  false, false);
-    if (!points.empty() && tp.density < points.back().density)
-      r.fail_at(pat + "[0]", "densities must not decrease");
-    points.push_back(tp);
+    if (has_points) {
+      const std::vector<double> v = numbers(r, (*list)[i], pat, {density, unit, unit, unit, unit},
+                                            "[density, r, g, b, a]");
+      if (!scene.transfer_function.empty() && v[0] < scene.transfer_function.back().density)
+        r.fail_at(pat + "[0]", "densities must not decrease");
+      scene.transfer_function.push_back({v[0], {v[1], v[2], v[3], v[4]}});
+    } else {
+      const std::vector<double> v = numbers(
+          r, (*list)[i], pat, {density, density, unit, unit, unit, unit}, "[lo, hi, r, g, b, a]");
+      if (v[1] < v[0]) r.fail_at(pat + "[1]", "hi must not be below lo");
+      scene.intervals.push_back({v[0], v[1], {v[2], v[3], v[4], v[5]}});
+    }
+  }
+  if (const json* m = r.take("gradient_modulation")) {
+    const std::string mat = r.key_path("gradient_modulation");
+    const std::vector<double> v = numbers(r, *m, mat, {{0.0, 1e9}, {0.0, 1e9}}, "[low, high]");
+    if (!(v[1] > v[0])) r.fail_at(mat, "high must be above low");
+    scene.gradient_modulation = GradientModulation{v[0], v[1]};
   }
   r.finish();
 }
@@ -275,7 +299,7 @@ Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file) 
   read_volume(r.child("volume"), scene.volume, file);
   if (r.has("camera")) read_camera(r.child("camera"), scene.camera);
   if (r.has("transfer_function"))
-    read_transfer_function(r.child("transfer_function"), scene.transfer_function);
+    read_transfer_function(r.child("transfer_function"), scene);
   if (r.has("shading")) read_shading(r.child("shading"), scene.shading);
   {
     ObjectReader s = r.child("sampling");
@@ -284,10 +308,13 @@ Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file) 
   }
   r.choice("mode", scene.mode, {{"composite", RenderMode::composite}, {"mip", RenderMode::mip}});
   r.number("early_ray_termination", scene.early_ray_termination, 0.0, 1.0, true);
+  if (scene.mode == RenderMode::mip && scene.gradient_modulation)
+    r.fail_at("transfer_function.gradient_modulation", "has no effect in mode mip");
   {
     ObjectReader e = r.child("exact");
     e.boolean("per_ray_view", scene.exact.per_ray_view);
     e.boolean("analytic_specular", scene.exact.analytic_specular);
+    e.boolean("transfer_function", scene.exact.transfer_function);
     e.finish();
   }
   // Hardware options arrive with the fixed and RTL models; until then every key is unknown.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace dmvr {
 
@@ -25,6 +26,43 @@ Rgba TransferFunction::operator()(double density) const {
 
 double correct_opacity(double alpha, double step) {
   return 1.0 - std::pow(1.0 - alpha, step);
+}
+
+TransferTable::TransferTable(const TransferFunction& tf, int index_bits, int shift, double step,
+                             bool mip)
+    : entries_(std::size_t{1} << index_bits), shift_(shift) {
+  for (std::size_t j = 0; j < entries_.size(); ++j) {
+    entries_[j] = tf(std::ldexp(double(j), shift));
+    if (!mip) entries_[j][3] = correct_opacity(entries_[j][3], step);
+  }
+}
+
+Rgba TransferTable::lookup(double density, bool interpolate) const {
+  const double last = double(entries_.size() - 1);
+  const double x = std::clamp(std::ldexp(density, -shift_), 0.0, last);
+  if (!interpolate) return entries_[static_cast<std::size_t>(std::floor(x + 0.5))];
+  const std::size_t j = static_cast<std::size_t>(x);
+  if (j + 1 == entries_.size()) return entries_[j];
+  const double w = x - double(j);
+  Rgba out;
+  for (int c = 0; c < 4; ++c) out[c] = entries_[j][c] + w * (entries_[j + 1][c] - entries_[j][c]);
+  return out;
+}
+
+Rgba classify_intervals(const std::vector<ClassInterval>& intervals, double lo, double hi,
+                        double step, bool mip) {
+  for (const ClassInterval& i : intervals)
+    if (lo <= i.hi && hi >= i.lo) {
+      Rgba out = i.rgba;
+      if (!mip) out[3] = correct_opacity(out[3], step);
+      return out;
+    }
+  return {0, 0, 0, 0};
+}
+
+double modulation(const std::optional<GradientModulation>& m, double gradient_magnitude) {
+  if (!m) return 1.0;
+  return std::clamp((gradient_magnitude - m->low) / (m->high - m->low), 0.0, 1.0);
 }
 
 }  // namespace dmvr

@@ -1,6 +1,8 @@
 // dmvr: one program that drives every model (DESIGN §6).
 //   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json]
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
+//   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
+//              [--markdown OUT.md]                                           (sweep.h)
 // Bad input of any kind is one "dmvr: error: ..." line and exit status 1, before any output
 // file is written; usage errors exit with CLI11's status and message.
 #include <unistd.h>
@@ -23,6 +25,7 @@
 #include "dmvr/scene.h"
 #include "dmvr/scene_volume.h"
 #include "models.h"
+#include "sweep.h"
 
 namespace {
 
@@ -167,9 +170,23 @@ int main(int argc, char** argv) {
                           "an outside image to compare every model with");
   compare_cmd->add_option("--json", compare.json_out, "write the comparison (JSON)");
 
+  dmvr::SweepArgs sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "render a scene over the cross product of settings and tabulate the errors");
+  sweep_cmd->add_option("scene", sweep.scene, "scene file (JSON)")->required();
+  sweep_cmd
+      ->add_option("--set", sweep.sets,
+                   "KEY=V1,V2,...: `config` or a dotted scene key path (repeat for more keys)")
+      ->required()
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--csv", sweep.csv, "table, one row per point (resumable)");
+  sweep_cmd->add_option("--plot", sweep.plot, "PSNR chart (SVG)");
+  sweep_cmd->add_option("--markdown", sweep.markdown, "table (Markdown)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (render_cmd->parsed()) return run_render(render);
+    if (sweep_cmd->parsed()) return dmvr::run_sweep(sweep);
     return run_compare(compare);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dmvr: error: %s\n", e.what());

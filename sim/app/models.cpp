@@ -14,9 +14,9 @@ RenderResult run_model(const std::string& name, const Scene& scene, const Volume
                        const Formats& formats, const Progress& progress) {
   if (name == "float" || name == "exact") {
     Scene s = scene;
-    if (name == "exact") s.exact = {.per_ray_view = true, .analytic_specular = true};
+    if (name == "exact") s.exact = ExactSwitches::all();
     const FloatVolume fv = prepare_float_volume(volume, s.volume.gradient);
-    return FloatRenderer(s, fv).render(progress);
+    return FloatRenderer(s, fv, formats).render(progress);
   }
   if (name == "fixed") {
     const FixedVolume fv = prepare_fixed_volume(volume, scene.volume.gradient, formats);

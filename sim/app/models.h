@@ -12,9 +12,10 @@
 
 namespace dmvr {
 
-// float: the hardware's algorithm in double precision.
-// exact: float with every exact switch on (per-ray view vector, analytic specular power), so
-//        `compare --models float,exact` measures the hardware's approximations alone.
+// float: the hardware's algorithm in double precision, with the tables of `formats`.
+// exact: float with every exact switch on (per-ray view vector, analytic specular power,
+//        continuous transfer function), so `compare --models float,exact` measures the
+//        hardware's approximations alone.
 // fixed: the bit-exact integer model of the hardware, in the widths of `formats`.
 const std::vector<std::string>& model_names();
 RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,

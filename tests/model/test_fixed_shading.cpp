@@ -303,6 +303,7 @@ TEST_P(Interpolate, RandomWordsAgainstExactTrilinear) {
     dmvr::Vec3i w;
     for (auto& x : w) x = r.chance(0.05) ? pow2(W()) : r.range(0, pow2(W()) - 1);
     const dmvr::InterpolatedSample s = dmvr::interpolate(words(v), w, f);
+    ASSERT_EQ(dmvr::interpolate_density(words(v), w, f), s.density);
     const Exact e = exact(v, w);
     const double ed = std::abs(double(s.density) - e.density);
     wd.add(ed, 1.0);
@@ -442,34 +443,22 @@ class Classify : public ConfigTest {
     r.tf = table(c);
     return r;
   }
-  // Largest slope of each channel of the piecewise-linear TF, per stored unit.
-  static std::array<double, 4> slopes(const TfCase& c) {
-    std::vector<dmvr::TransferPoint> p = c.points;
-    if (p.empty()) p = {{0.0, {0, 0, 0, 0}}, {c.max_stored, {1, 1, 1, 1}}};
-    std::array<double, 4> s{};
-    for (std::size_t i = 1; i < p.size(); ++i)
-      for (int k = 0; k < 4; ++k)
-        s[k] = std::max(s[k], std::abs(p[i].rgba[k] - p[i - 1].rgba[k]) /
-                                  (p[i].density - p[i - 1].density));
-    return s;
+  // The float model's classification step: the same table in double precision, looked up at
+  // the same density as the hardware does (nearest entry, or linear with tf_frac_bits > 0).
+  dmvr::TransferTable float_table(const TfCase& c) const {
+    return dmvr::TransferTable(dmvr::TransferFunction(c.points, c.max_stored), D(), c.sd, c.step,
+                               c.mip);
   }
-  // Bounds of the classified channels against the float TF at the interpolated density, real
-  // units: the nearest entry lies within 2^(s_d-1) stored units, so a colour is off by at most
-  // slope·2^(s_d-1) plus the entry's rounding 2^-(C+1). The corrected opacity
-  // a_s = 1 - (1-a)^step has slope <= step for step >= 1 and is Hölder with exponent step for
-  // step < 1 (|Δa_s| <= |Δa|^step), plus the rounding 2^-(A+1); MIP is uncorrected.
-  struct Bounds {
-    double colour[3], alpha;
-  };
-  Bounds bounds(const TfCase& c) const {
-    const std::array<double, 4> s = slopes(c);
-    const double dist = std::ldexp(1.0, c.sd - 1);
-    Bounds b;
-    for (int k = 0; k < 3; ++k) b.colour[k] = s[k] * dist + std::ldexp(1.0, -(C() + 1));
-    const double da = s[3] * dist;
-    const double a = c.mip ? da : c.step >= 1.0 ? c.step * da : std::pow(da, c.step);
-    b.alpha = std::min(1.0, a) + std::ldexp(1.0, -(A() + 1));
-    return b;
+  // Bound of a classified channel (bits = C or A) against the float lookup, in real units.
+  // Nearest entry: the same entry, so only its rounding, 2^-(bits+1). Interpolated: the rounded
+  // entries' convex combination (1/2 LSB), the lerp's rounding (1/2 LSB) and the fraction's
+  // truncation to T bits (|TF[j+1] - TF[j]|·2^-T, the largest step between entries).
+  double bound(const dmvr::TransferTable& t, int channel, int bits) const {
+    if (f.tf_frac_bits == 0) return std::ldexp(1.0, -(bits + 1));
+    double step = 0.0;
+    for (std::size_t j = 1; j < t.entries().size(); ++j)
+      step = std::max(step, std::abs(t.entries()[j][channel] - t.entries()[j - 1][channel]));
+    return std::ldexp(1.0, -bits) + std::ldexp(step, -f.tf_frac_bits);
   }
   // Random interpolated densities u(D).W, with the ends and the half-way points.
   int64_t random_density(Rand& r) const {
@@ -483,28 +472,25 @@ class Classify : public ConfigTest {
 
   void check_against_float(const TfCase& c, const FrameRegisters& rg, Rand& r, Worst& wc,
                            Worst& wa) const {
-    const dmvr::TransferFunction tf(c.points, c.max_stored);
-    const Bounds b = bounds(c);
+    const dmvr::TransferTable t = float_table(c);
     for (int i = 0; i < 400; ++i) {
       const int64_t d = random_density(r);
-      const TfEntry e = dmvr::classify(d, rg);
-      const dmvr::Rgba ref = tf(std::ldexp(double(d), c.sd - W()));
-      const double ref_a = c.mip ? ref[3] : dmvr::correct_opacity(ref[3], c.step);
-      const int64_t got[3] = {e.r, e.g, e.b};
-      for (int k = 0; k < 3; ++k) {
-        const double err = std::abs(std::ldexp(double(got[k]), -C()) - ref[k]);
-        wc.add(std::ldexp(err, C()), std::ldexp(b.colour[k], C()));
-        ASSERT_LE(err, b.colour[k] + kSlack) << "channel " << k << " at density " << d;
+      const TfEntry e = dmvr::classify(d, d, rg);
+      const dmvr::Rgba ref = t.lookup(std::ldexp(double(d), c.sd - W()), f.tf_frac_bits > 0);
+      const int64_t got[4] = {e.r, e.g, e.b, e.a};
+      for (int k = 0; k < 4; ++k) {
+        const int bits = k < 3 ? C() : A();
+        const double err = std::abs(std::ldexp(double(got[k]), -bits) - ref[k]);
+        const double b = bound(t, k, bits);
+        (k < 3 ? wc : wa).add(std::ldexp(err, bits), std::ldexp(b, bits));
+        ASSERT_LE(err, b + kSlack) << "channel " << k << " at density " << d;
       }
-      const double err = std::abs(std::ldexp(double(e.a), -A()) - ref_a);
-      wa.add(std::ldexp(err, A()), std::ldexp(b.alpha, A()));
-      ASSERT_LE(err, b.alpha + kSlack) << "alpha at density " << d;
     }
     // At a table point (density j·2^W) only the entry's rounding is left: 1/2 LSB.
     for (int i = 0; i < 100; ++i) {
       const int64_t j = i == 0 ? 0 : i == 1 ? density_max() : r.range(0, density_max());
-      const TfEntry e = dmvr::classify(j * pow2(W()), rg);
-      const dmvr::Rgba ref = tf(std::ldexp(double(j), c.sd));
+      const TfEntry e = dmvr::classify(j * pow2(W()), j * pow2(W()), rg);
+      const dmvr::Rgba ref = dmvr::TransferFunction(c.points, c.max_stored)(std::ldexp(double(j), c.sd));
       const double ref_a = c.mip ? ref[3] : dmvr::correct_opacity(ref[3], c.step);
       const int64_t got[4] = {e.r, e.g, e.b, e.a};
       for (int k = 0; k < 4; ++k) {
@@ -519,7 +505,7 @@ class Classify : public ConfigTest {
   mutable Worst wc_point, wa_point;
 };
 
-TEST_P(Classify, IndexIsTheNearestEntryRoundingHalfUp) {
+TEST_P(Classify, IndexAndTableLookupFollowTheSpecification) {
   Rand r(test_seed());
   EXPECT_EQ(dmvr::classify_index(0, f), 0);
   EXPECT_EQ(dmvr::classify_index(density_max() * pow2(W()), f), density_max());
@@ -535,9 +521,23 @@ TEST_P(Classify, IndexIsTheNearestEntryRoundingHalfUp) {
   rg.tf.resize(std::size_t(pow2(D())));
   for (std::size_t j = 0; j < rg.tf.size(); ++j)
     rg.tf[j] = {int64_t(j) & 1, int64_t(j) >> 1, int64_t(j) % 7, int64_t(j)};
+  // Nearest: the entry at the index. Interpolated, by §8.5: between j = d >> W and j + 1 by
+  // the top T bits of the fraction, rounding half up.
+  const int T = f.tf_frac_bits;
   for (int i = 0; i < 2000; ++i) {
     const int64_t d = random_density(r);
-    EXPECT_EQ(dmvr::classify(d, rg), rg.tf[std::size_t(dmvr::classify_index(d, f))]);
+    TfEntry want = rg.tf[std::size_t(dmvr::classify_index(d, f))];
+    if (T > 0) {
+      const std::size_t j = std::size_t(d >> W());
+      const int64_t frac = (d % pow2(W())) >> (W() - T);
+      const TfEntry& a = rg.tf[j];
+      const TfEntry& b = rg.tf[std::min(j + 1, rg.tf.size() - 1)];
+      auto lerp = [&](int64_t x, int64_t y) {
+        return x + int64_t(std::floor(double((y - x) * frac) / double(pow2(T)) + 0.5));
+      };
+      want = {lerp(a.r, b.r), lerp(a.g, b.g), lerp(a.b, b.b), lerp(a.a, b.a)};
+    }
+    EXPECT_EQ(dmvr::classify(d, d, rg), want) << "density " << d;
   }
 }
 
@@ -711,7 +711,7 @@ TEST_P(Illuminate, AgainstFloatPhong) {
       const TfEntry tf = random_colour(r);
       const dmvr::Vec3i g = random_gradient(r);
       const int64_t gi[3] = {g[0], g[1], g[2]};
-      const dmvr::Colour got = dmvr::illuminate(tf, gi, rg);
+      const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(gi, rg), rg);
       // The rsqrt error the bound assumes.
       const uint64_t g2 = uint64_t(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       const dmvr::RsqrtResult rs = dmvr::rsqrt(g2, f, rg.rsqrt_seed);
@@ -771,7 +771,7 @@ TEST_P(Illuminate, HighlightCentreStaysInTheSpecularTable) {
           dot += -dmvr::asr_rnd(gi[a] * rs.y, unsigned(fs.rsqrt_frac + rs.k - NF())) * rg.half[a];
         beyond += dmvr::asr_rnd(dot, NF()) > pow2(NF());
         const TfEntry tf = random_colour(r);
-        const dmvr::Colour got = dmvr::illuminate(tf, gi, rg);
+        const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(gi, rg), rg);
         const glm::dvec3 colour{std::ldexp(double(tf.r), -C()), std::ldexp(double(tf.g), -C()),
                                 std::ldexp(double(tf.b), -C())};
         const glm::dvec3 ref = lt.shade(
@@ -811,7 +811,7 @@ TEST_P(Illuminate, AgainstFloatPhongWithAnalyticSpecular) {
       const TfEntry tf = random_colour(r);
       const dmvr::Vec3i g = random_gradient(r);
       const int64_t gi[3] = {g[0], g[1], g[2]};
-      const dmvr::Colour got = dmvr::illuminate(tf, gi, rg);
+      const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(gi, rg), rg);
       const glm::dvec3 colour{std::ldexp(double(tf.r), -C()), std::ldexp(double(tf.g), -C()),
                               std::ldexp(double(tf.b), -C())};
       const glm::dvec3 ref =
@@ -839,7 +839,7 @@ TEST_P(Illuminate, ZeroAndBelowThresholdGradientsGiveTheAmbientTermExactly) {
     const int64_t zero[3] = {0, 0, 0};
     for (int i = 0; i < 100; ++i) {
       const TfEntry tf = random_colour(r);
-      const dmvr::Colour got = dmvr::illuminate(tf, zero, lit);
+      const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(zero, lit), lit);
       EXPECT_EQ(got, (dmvr::Colour{{ambient(tf.r, lit), ambient(tf.g, lit), ambient(tf.b, lit)}}));
       // The float model: c·ka; bound c·q (KA rounding) + 2^-(C+1) (rounding to C bits).
       dmvr::Lighting lt = lighting(c);
@@ -861,12 +861,12 @@ TEST_P(Illuminate, ZeroAndBelowThresholdGradientsGiveTheAmbientTermExactly) {
       const int64_t g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
       const int64_t mode = r.range(0, 2);
       thr.grad_thresh2 = mode == 0 ? g2 : mode == 1 ? g2 + 1 : r.range(0, 2 * g2);
-      const dmvr::Colour got = dmvr::illuminate(tf, gi, thr);
+      const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(gi, thr), thr);
       if (g2 < thr.grad_thresh2)
         EXPECT_EQ(got,
                   (dmvr::Colour{{ambient(tf.r, thr), ambient(tf.g, thr), ambient(tf.b, thr)}}));
       else
-        EXPECT_EQ(got, dmvr::illuminate(tf, gi, lit));
+        EXPECT_EQ(got, dmvr::illuminate(tf, dmvr::surface_normal(gi, lit), lit));
     }
   }
   w.print("illuminate ambient", config, "LSB(2^-C)");
@@ -887,7 +887,7 @@ TEST_P(Illuminate, BackLightIsAmbientAndFullSpecularSaturates) {
     // g along +L: N = -g/|g| = -L faces away.
     const int64_t away[3] = {std::llround(m * c.light.x), std::llround(m * c.light.y),
                              std::llround(m * c.light.z)};
-    EXPECT_EQ(dmvr::illuminate(tf, away, rg),
+    EXPECT_EQ(dmvr::illuminate(tf, dmvr::surface_normal(away, rg), rg),
               (dmvr::Colour{{ambient(tf.r, rg), ambient(tf.g, rg), ambient(tf.b, rg)}}));
   }
   ASSERT_LE(C(), NF());
@@ -904,7 +904,7 @@ TEST_P(Illuminate, BackLightIsAmbientAndFullSpecularSaturates) {
       const double mag = std::exp(r.real(0.0, std::log(m)));
       const int64_t facing[3] = {-std::llround(mag * c.light.x), -std::llround(mag * c.light.y),
                                  -std::llround(mag * c.light.z)};
-      EXPECT_EQ(dmvr::illuminate(tf, facing, rg),
+      EXPECT_EQ(dmvr::illuminate(tf, dmvr::surface_normal(facing, rg), rg),
                 (dmvr::Colour{{pow2(C()), pow2(C()), pow2(C())}}))
           << "axis " << axis << ", |g| " << mag;
     }
@@ -919,7 +919,7 @@ TEST_P(Illuminate, UnshadedIsTheTfColourAndTheCombinerPassesTfAlpha) {
     const TfEntry tf = random_colour(r);
     const dmvr::Vec3i g = random_gradient(r);
     const int64_t gi[3] = {g[0], g[1], g[2]};
-    const dmvr::Colour got = dmvr::illuminate(tf, gi, rg);
+    const dmvr::Colour got = dmvr::illuminate(tf, dmvr::surface_normal(gi, rg), rg);
     EXPECT_EQ(got, (dmvr::Colour{{tf.r, tf.g, tf.b}}));
     dmvr::Colour shaded{{r.range(0, pow2(C())), r.range(0, pow2(C())), r.range(0, pow2(C()))}};
     const dmvr::ShadedSample s = dmvr::combine(tf, shaded);
@@ -1084,8 +1084,8 @@ TEST_P(Composite, PixelRoundingMatchesTheFloatModelToTheEnds) {
 
 class Mip : public Classify {};
 
-// MIP pixel against the float model: to_pixel(c·a) of the float TF at the largest density.
-// Bound: with e_c, e_a the classification bounds (§8.5 above, alpha uncorrected),
+// MIP pixel against the float model: to_pixel(c·a) of the float table lookup at the largest
+// density. Bound: with e_c, e_a the classification bounds (§8.5 above, alpha uncorrected),
 // |c_fixed·a_fixed - c·a| <= e_c + e_a + e_c·e_a, and each side rounds to 8 bits once, so
 // |pixel - float pixel| <= 255·(e_c + e_a + e_c·e_a) + 1. At a table point (density j·2^W) the
 // pixel equals to_pixel of the table entry's c·a exactly.
@@ -1096,15 +1096,16 @@ TEST_P(Mip, PixelAgainstFloat) {
     TfCase c = random_case(r);
     c.mip = true;
     const FrameRegisters rg = regs(c);
-    const dmvr::TransferFunction tf(c.points, c.max_stored);
-    const Bounds b = bounds(c);
+    const dmvr::TransferTable table = float_table(c);
+    const double ea = bound(table, 3, A());
     EXPECT_EQ(dmvr::mip_pixel(-1, rg), (std::array<uint8_t, 3>{0, 0, 0}));
     for (int i = 0; i < 400; ++i) {
       const int64_t d = random_density(r);
       const std::array<uint8_t, 3> px = dmvr::mip_pixel(d, rg);
-      const dmvr::Rgba ref = tf(std::ldexp(double(d), c.sd - W()));
+      const dmvr::Rgba ref = table.lookup(std::ldexp(double(d), c.sd - W()), f.tf_frac_bits > 0);
       for (int k = 0; k < 3; ++k) {
-        const double bp = 255.0 * (b.colour[k] + b.alpha + b.colour[k] * b.alpha) + 1.0;
+        const double ec = bound(table, k, C());
+        const double bp = 255.0 * (ec + ea + ec * ea) + 1.0;
         const double ep = std::abs(double(px[k]) - double(dmvr::to_pixel(ref[k] * ref[3])));
         w.add(ep, bp);
         ASSERT_LE(ep, bp) << "density " << d << " channel " << k;

@@ -194,6 +194,8 @@ TEST(FloatRenderer, AllZeroAllMaximumOpaqueAndTransparent) {
   Scene s = parallel_scene(0, 0, 4, 4);
   s.transfer_function = {{0, {0, 0, 0, 0}}, {65535, {1, 1, 1, 1}}};
   s.early_ray_termination = 0.95;
+  // The function itself: the table's last entry sits at 255·2^8, below 65535 (§8.5).
+  s.exact.transfer_function = true;
   // The box covers the central 2x2 pixels of the 4x4 image (half-height r = 6.06).
   const FloatRenderer r(s, fz);
   uint64_t lattice = 0;
@@ -234,9 +236,9 @@ TEST(FloatRenderer, LightingMatchesPhongAndTheTableIsClose) {
   l.spec.specular = 0.3;
   l.spec.shininess = 20;
   l.spec.gradient_threshold = 0.5;
-  l.specular_table.resize(dmvr::kSpecularTableSize);
-  for (int i = 0; i < dmvr::kSpecularTableSize; ++i)
-    l.specular_table[i] = std::pow(i / double(dmvr::kSpecularTableSize - 1), 20.0);
+  l.specular_table = dmvr::specular_table(20.0, 8);
+  ASSERT_EQ(l.specular_table.size(), 257u);
+  EXPECT_EQ(l.specular_table[128], std::pow(0.5, 20.0));
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0, 1);
   double worst_table_error = 0;

@@ -60,7 +60,8 @@ TEST(Scene, ReadsEveryKey) {
     "shading": {"ambient": 0.1, "diffuse": 0.2, "specular": 0.3, "shininess": 8,
                 "light_dir": [0, 1, 0], "gradient_threshold": 2},
     "sampling": {"step": 0.25}, "mode": "mip", "early_ray_termination": 0.5,
-    "exact": {"per_ray_view": true, "analytic_specular": true}, "hardware": {}})");
+    "exact": {"per_ray_view": true, "analytic_specular": true, "transfer_function": true},
+    "hardware": {}})");
   const dmvr::Scene s = dmvr::parse_scene(doc, "t.json");
   EXPECT_EQ(s.volume.size, glm::ivec3(41, 42, 43));
   EXPECT_EQ(s.volume.bits, 16);
@@ -75,7 +76,25 @@ TEST(Scene, ReadsEveryKey) {
   EXPECT_EQ(s.shading.gradient_threshold, 2.0);
   EXPECT_EQ(s.step, 0.25);
   EXPECT_EQ(s.mode, dmvr::RenderMode::mip);
-  EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular);
+  EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular && s.exact.transfer_function);
+  EXPECT_TRUE(s.intervals.empty());
+  EXPECT_FALSE(s.gradient_modulation);
+}
+
+TEST(Scene, ReadsIntervalsAndGradientModulation) {
+  const json doc = json::parse(R"({"volume": {"synthetic": "sphere"},
+    "transfer_function": {"intervals": [[10, 10, 1, 0, 0, 0.5], [20, 40, 0, 1, 0, 1]],
+                          "gradient_modulation": [2, 8]}})");
+  const dmvr::Scene s = dmvr::parse_scene(doc, "t.json");
+  ASSERT_EQ(s.intervals.size(), 2u);
+  EXPECT_EQ(s.intervals[0].lo, 10.0);
+  EXPECT_EQ(s.intervals[0].hi, 10.0);
+  EXPECT_EQ(s.intervals[1].hi, 40.0);
+  EXPECT_EQ(s.intervals[1].rgba[1], 1.0);
+  EXPECT_TRUE(s.transfer_function.empty());
+  ASSERT_TRUE(s.gradient_modulation);
+  EXPECT_EQ(s.gradient_modulation->low, 2.0);
+  EXPECT_EQ(s.gradient_modulation->high, 8.0);
 }
 
 struct Mistake {
@@ -103,6 +122,14 @@ TEST(Scene, EveryMistakeNamesItsKey) {
       {R"({"transfer_function": {"points": [[0, 1, 1, 1, 1.5]]}})", {"transfer_function.points[0][4]", "out of range"}},
       {R"({"transfer_function": {"points": [[10, 1,1,1,1], [5, 1,1,1,1]]}})", {"transfer_function.points[1][0]", "decrease"}},
       {R"({"transfer_function": {"points": [[-1, 1,1,1,1]]}})", {"transfer_function.points[0][0]"}},
+      {R"({"transfer_function": {"points": [[0, 1,1,1,1]], "intervals": [[0, 1, 1,1,1,1]]}})", {"transfer_function", "exactly one"}},
+      {R"({"transfer_function": {"intervals": [[5, 4, 1,1,1,1]]}})", {"transfer_function.intervals[0][1]", "below lo"}},
+      {R"({"transfer_function": {"intervals": [[5, 6, 1,1,1]]}})", {"transfer_function.intervals[0]", "[lo, hi, r, g, b, a]"}},
+      {R"({"transfer_function": {"intervals": [[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1],[0,1,1,1,1,1]]}})", {"transfer_function.intervals", "at most 8"}},
+      {R"({"transfer_function": {"points": [[0, 1,1,1,1]], "gradient_modulation": [5, 5]}})", {"transfer_function.gradient_modulation", "above low"}},
+      {R"({"transfer_function": {"points": [[0, 1,1,1,1]], "gradient_modulation": [5]}})", {"transfer_function.gradient_modulation", "[low, high]"}},
+      {R"({"transfer_function": {"points": [[0, 1,1,1,1]], "gradient_modulation": [0, 5]}, "mode": "mip"})", {"transfer_function.gradient_modulation", "mip"}},
+      {R"({"exact": {"transfer_function": "yes"}})", {"exact.transfer_function", "true or false"}},
       {R"({"shading": {"ambient": "lots"}})", {"shading.ambient", "number"}},
       {R"({"shading": {"light_dir": [0, 0, 0]}})", {"shading.light_dir", "zero"}},
       {R"({"sampling": {"step": 0}})", {"sampling.step", "out of range"}},

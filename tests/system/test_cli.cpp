@@ -12,26 +12,14 @@
 
 #include "dmvr/image.h"
 
+#include "run_dmvr.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(DMVR_BIN) + " " + args + " 2>&1";
-  CommandResult r{-1, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using dmvr::test::CommandResult;
+using dmvr::test::run;
 
 class Cli : public ::testing::Test {
  protected:

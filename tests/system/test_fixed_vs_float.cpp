@@ -29,10 +29,11 @@ TEST(FixedVsFloat, EveryExampleSceneInEveryConfiguration) {
     scene.camera.width = scene.camera.height = 96;
     const dmvr::Volume volume = dmvr::load_scene_volume(scene);
     const dmvr::FloatVolume fv = dmvr::prepare_float_volume(volume, scene.volume.gradient);
-    const dmvr::RenderResult reference = dmvr::FloatRenderer(scene, fv).render();
     for (const fs::path& config_file : configs) {
       SCOPED_TRACE(scene_file.stem().string() + " / " + config_file.stem().string());
       const dmvr::Formats formats = dmvr::load_formats(config_file);
+      // The float model with this configuration's tables: the difference is arithmetic.
+      const dmvr::RenderResult reference = dmvr::FloatRenderer(scene, fv, formats).render();
       const dmvr::FixedVolume xv =
           dmvr::prepare_fixed_volume(volume, scene.volume.gradient, formats);
       const dmvr::RenderResult fixed = dmvr::FixedRenderer(scene, volume, xv, formats).render();

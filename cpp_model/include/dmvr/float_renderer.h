@@ -1,7 +1,8 @@
 // The `float` model: the hardware's algorithm (DESIGN §2.1-§2.2) in double precision, the
 // accuracy reference of the fixed model. Same lattice, same clamped neighbours, same trilinear
-// interpolation of density and of per-voxel gradients, same lighting; the scene's `exact`
-// switches replace what the hardware approximates (constant view vector, table specular power).
+// interpolation of density and of per-voxel gradients, same lighting, same tables (their sizes
+// from the configuration's Formats); the scene's `exact` switches replace what the hardware
+// approximates (constant view vector, table specular power, table transfer function).
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "dmvr/formats.h"
 #include "dmvr/image.h"
 #include "dmvr/render_frame.h"
 #include "dmvr/scene.h"
@@ -48,8 +50,9 @@ struct Lighting {
   glm::dvec3 shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 light,
                    glm::dvec3 view) const;
 };
-// 2^8 + 1 entries, as the fixed model's default (spec_index_bits = 8, docs/interfaces.md §8.6).
-inline constexpr int kSpecularTableSize = 257;
+// The specular power table of docs/interfaces.md §8.6: x^shininess at x = i/2^index_bits, for
+// i = 0..2^index_bits.
+std::vector<double> specular_table(double shininess, int index_bits);
 
 struct RayResult {
   double rgba[4] = {0, 0, 0, 0};  // premultiplied colour and accumulated opacity
@@ -59,7 +62,9 @@ struct RayResult {
 
 class FloatRenderer {
  public:
-  FloatRenderer(const Scene& scene, const FloatVolume& volume);
+  // `hardware`: the configuration whose tables the model uses (its widths play no other part).
+  FloatRenderer(const Scene& scene, const FloatVolume& volume,
+                const Formats& hardware = kDefaultFormats);
   RayResult cast(int px, int py) const;
   // Rows are shared out to threads; the image does not depend on their number.
   RenderResult render(const Progress& progress = {}, unsigned threads = 0) const;
@@ -69,7 +74,13 @@ class FloatRenderer {
   const Scene& scene_;
   const FloatVolume& fv_;
   View view_;
+  // The sample's RGBA, opacity corrected for the step (composite); `previous` is the density of
+  // the ray's sample before (interval classification).
+  Rgba classify(double density, double previous) const;
+
   TransferFunction tf_;
+  TransferTable table_;
+  bool interpolate_table_;
   Lighting lighting_;
   double step_world_;
   glm::dvec3 light_dir_;  // towards the light; for a headlight, equal to the view vector

@@ -21,7 +21,8 @@ namespace dmvr {
   X(rsqrt_seed_bits, RSQRT_SEED_BITS, 3, 12)  \
   X(newton_steps, NEWTON_STEPS, 0, 4)         \
   X(normal_frac, NORMAL_FRAC, 6, 24)          \
-  X(spec_index_bits, SPEC_INDEX_BITS, 2, 12)
+  X(spec_index_bits, SPEC_INDEX_BITS, 2, 12)  \
+  X(tf_frac_bits, TF_FRAC_BITS, 0, 16)
 
 struct Formats {
 #define DMVR_FORMAT_MEMBER(key, constant, lo, hi) int key = 0;
@@ -47,6 +48,7 @@ inline constexpr Formats kDefaultFormats = {
     .newton_steps = 2,
     .normal_frac = 14,
     .spec_index_bits = 8,
+    .tf_frac_bits = 8,
 };
 
 }  // namespace dmvr

@@ -41,6 +41,18 @@ struct TransferPoint {
   std::array<double, 4> rgba;
 };
 
+// Interval classification (docs/interfaces.md §8.5): densities in stored units, lo <= hi.
+struct ClassInterval {
+  double lo, hi;
+  std::array<double, 4> rgba;
+};
+inline constexpr int kMaxClassIntervals = 8;
+
+// Opacity times clamp((|g| - low) / (high - low), 0, 1), |g| in stored units per world unit.
+struct GradientModulation {
+  double low, high;
+};
+
 struct ShadingSpec {
   bool enabled = false;  // without a "shading" block, samples are unshaded
   double ambient = 0.2, diffuse = 0.7, specular = 0.3, shininess = 24.0;
@@ -52,6 +64,9 @@ struct ShadingSpec {
 struct ExactSwitches {
   bool per_ray_view = false;       // V from each ray instead of one per frame
   bool analytic_specular = false;  // pow() instead of the specular power table
+  bool transfer_function = false;  // the piecewise-linear function instead of the table
+  // Every switch on: the algorithm without the hardware's approximations.
+  static constexpr ExactSwitches all() { return {true, true, true}; }
 };
 
 struct Scene {
@@ -59,6 +74,8 @@ struct Scene {
   VolumeSource volume;
   CameraSpec camera;
   std::vector<TransferPoint> transfer_function;  // empty: ramp over the stored range
+  std::vector<ClassInterval> intervals;          // non-empty: interval classification instead
+  std::optional<GradientModulation> gradient_modulation;
   ShadingSpec shading;
   double step = 0.5;  // in units of the smallest spacing
   RenderMode mode = RenderMode::composite;

@@ -24,4 +24,29 @@ class TransferFunction {
 // Opacity of one sample at the given step: 1 - (1 - alpha)^step.
 double correct_opacity(double alpha, double step);
 
+// The classification table the host loads (docs/interfaces.md §8.5), in double precision:
+// 2^index_bits entries, entry j the function at stored density j·2^shift with its opacity
+// corrected for `step` (none for MIP). Both models read it: the fixed host rounds the entries,
+// the float model looks them up as the hardware does.
+class TransferTable {
+ public:
+  TransferTable(const TransferFunction& tf, int index_bits, int shift, double step, bool mip);
+  // At a stored density: the nearest entry, or (interpolate) linear between the two around it.
+  Rgba lookup(double density, bool interpolate) const;
+  const std::vector<Rgba>& entries() const { return entries_; }
+
+ private:
+  std::vector<Rgba> entries_;
+  int shift_;
+};
+
+// Interval classification (docs/interfaces.md §8.5): the first interval that the densities
+// between the previous sample and this one ([lo, hi], stored units) touch, its opacity corrected
+// for `step` (none for MIP); transparent black when none does.
+Rgba classify_intervals(const std::vector<ClassInterval>& intervals, double lo, double hi,
+                        double step, bool mip);
+
+// Gradient-magnitude modulation factor in [0, 1]; 1 without modulation.
+double modulation(const std::optional<GradientModulation>& m, double gradient_magnitude);
+
 }  // namespace dmvr

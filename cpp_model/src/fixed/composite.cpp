@@ -31,7 +31,7 @@ std::array<uint8_t, 3> mip_pixel(int64_t largest_density, const FrameRegisters& 
   std::array<uint8_t, 3> px{};
   if (largest_density < 0) return px;
   const Formats& f = regs.formats;
-  const TfEntry e = classify(largest_density, regs);
+  const TfEntry e = classify(largest_density, largest_density, regs);
   const int64_t c[3] = {e.r, e.g, e.b};
   for (int i = 0; i < 3; ++i)
     px[i] = static_cast<uint8_t>(

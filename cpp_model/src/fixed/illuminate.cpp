@@ -1,6 +1,5 @@
 #include "dmvr/fixed/illuminate.h"
 
-#include "dmvr/fixed/rsqrt.h"
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
@@ -16,28 +15,21 @@ int64_t shift_rnd(int64_t x, int sh) {
 
 }  // namespace
 
-Colour illuminate(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs) {
+Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameRegisters& regs) {
   const Colour tf_colour{{tf.r, tf.g, tf.b}};
   if (!regs.shade) return tf_colour;
   const Formats& fm = regs.formats;
-  const int NF = fm.normal_frac, C = fm.color_bits, P = fm.spec_index_bits, R = fm.rsqrt_frac;
+  const int NF = fm.normal_frac, C = fm.color_bits, P = fm.spec_index_bits;
 
-  int64_t g2 = 0;
-  for (int a = 0; a < 3; ++a) g2 += gradient[a] * gradient[a];
   Colour out;
-  if (g2 == 0 || g2 < regs.grad_thresh2) {
+  if (normal.g2 == 0 || normal.g2 < regs.grad_thresh2) {
     for (int i = 0; i < 3; ++i) out.c[i] = asr_rnd(tf_colour.c[i] * regs.ka, NF);
     return out;
   }
-
-  const RsqrtResult r = rsqrt(static_cast<uint64_t>(g2), fm, regs.rsqrt_seed);
-  int64_t n[3];  // s1.NF, against the gradient
-  for (int a = 0; a < 3; ++a)
-    n[a] = -asr_rnd(gradient[a] * r.y, static_cast<unsigned>(R + r.k - NF));
   int64_t dot_l = 0, dot_h = 0;
   for (int a = 0; a < 3; ++a) {
-    dot_l += n[a] * regs.light[a];
-    dot_h += n[a] * regs.half[a];
+    dot_l += normal.n[a] * regs.light[a];
+    dot_h += normal.n[a] * regs.half[a];
   }
   const int64_t one = int64_t{1} << NF;
   const int64_t ndl = max0(asr_rnd(dot_l, NF));

@@ -6,16 +6,20 @@
 #include "dmvr/fixed/interpolate.h"
 #include "dmvr/fixed/ray_caster.h"
 #include "dmvr/fixed/sample_address.h"
+#include "dmvr/fixed/surface_normal.h"
 
 namespace dmvr {
 namespace {
 
-InterpolatedSample fetch_and_interpolate(const FrameRegisters& regs, const VoxelMemory& memory,
-                                         const Vec3i& position) {
-  const SampleAddress address = address_sample(position, regs.formats);
+// A sample's eight neighbour words (one memory port read) and its interpolation weights.
+struct Neighbourhood {
   std::array<uint32_t, 8> words;
-  for (int i = 0; i < 8; ++i) words[i] = memory.read(neighbour(address.base, i, regs.vol_dim));
-  return interpolate(words, address.weight, regs.formats);
+  Vec3i weight;
+};
+
+Neighbourhood fetch(const FrameRegisters& regs, const VoxelMemory& memory, const Vec3i& position) {
+  const SampleAddress address = address_sample(position, regs.formats);
+  return {memory.read_neighbours(neighbour_box(address.base, regs.vol_dim)), address.weight};
 }
 
 }  // namespace
@@ -28,7 +32,8 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
   if (regs.mip) {
     int64_t largest = -1;
     for (int64_t k = ray.k_first; k <= last; ++k) {
-      const int64_t d = fetch_and_interpolate(regs, memory, sample_position(ray, k)).density;
+      const Neighbourhood n = fetch(regs, memory, sample_position(ray, k));
+      const int64_t d = interpolate_density(n.words, n.weight, regs.formats);
       if (d > largest) largest = d;
     }
     out.samples = static_cast<uint64_t>(ray.count);
@@ -36,12 +41,23 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
     return out;
   }
   Accumulator acc;
+  int64_t previous = 0;
   for (int64_t k = ray.k_first; k <= last; ++k) {
-    const InterpolatedSample s = fetch_and_interpolate(regs, memory, sample_position(ray, k));
-    const TfEntry tf = classify(s.density, regs);
+    const Neighbourhood n = fetch(regs, memory, sample_position(ray, k));
+    const int64_t density = interpolate_density(n.words, n.weight, regs.formats);
+    TfEntry tf = classify(density, k == ray.k_first ? density : previous, regs);
+    previous = density;
     ++out.samples;
-    // A transparent sample leaves the accumulators as they are; it is not shaded.
-    if (tf.a > 0 && composite(acc, combine(tf, illuminate(tf, s.gradient, regs)), regs)) {
+    // A transparent sample leaves the accumulators as they are; it is not shaded (and the
+    // model skips its gradient, which the hardware interpolates regardless).
+    if (tf.a == 0) continue;
+    SurfaceNormal normal;
+    if (regs.shade || regs.gmod) {
+      normal = surface_normal(interpolate(n.words, n.weight, regs.formats).gradient, regs);
+      tf.a = modulate_opacity(tf.a, normal.magnitude, regs);
+      if (tf.a == 0) continue;
+    }
+    if (composite(acc, combine(tf, illuminate(tf, normal, regs)), regs)) {
       out.terminated = k < last;
       break;
     }

@@ -90,10 +90,6 @@ FixedRay cast_ray(const FrameRegisters& regs, int px, int py) {
   return ray;
 }
 
-Vec3i sample_position(const FixedRay& ray, int64_t k) {
-  Vec3i p{};
-  for (int a = 0; a < 3; ++a) p[a] = ray.origin[a] + k * ray.step[a];
-  return p;
-}
+// sample_position is inline in the header (once per sample).
 
 }  // namespace dmvr

@@ -1,14 +1,14 @@
 #include "dmvr/fixed/rsqrt.h"
 
+#include <bit>
+
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
 
 RsqrtResult rsqrt(uint64_t q, const Formats& f, const std::vector<int64_t>& seed) {
   const int R = f.rsqrt_frac, S = f.rsqrt_seed_bits;
-  int bitlen = 0;
-  for (uint64_t v = q; v != 0; v >>= 1) ++bitlen;
-  const int k = (bitlen - 1) >> 1;
+  const int k = (static_cast<int>(std::bit_width(q)) - 1) >> 1;
   // m = q · 2^R / 4^k in [2^R, 2^(R+2)), truncated when the shift is to the right.
   const int shift = 2 * k - R;
   const int64_t m = shift >= 0 ? static_cast<int64_t>(q >> shift)

@@ -2,27 +2,14 @@
 // (-mgeneral-regs-only).
 #include "dmvr/fixed/sample_address.h"
 
-#include <algorithm>
-
-#include "dmvr/fixed_ops.h"
-
 namespace dmvr {
 
-SampleAddress address_sample(const Vec3i& position, const Formats& f) {
-  const unsigned F = static_cast<unsigned>(f.pos_frac);
-  const unsigned drop = static_cast<unsigned>(f.pos_frac - f.weight_bits);  // W <= F (§8)
-  const int64_t fraction_mask = (int64_t{1} << F) - 1;
-  SampleAddress s;
-  for (int a = 0; a < 3; ++a) {
-    s.base[a] = asr_trn(position[a], F);
-    s.weight[a] = asr_trn(position[a] & fraction_mask, drop);
-  }
-  return s;
-}
+// address_sample and neighbour_box are inline in the header (once per sample).
 
 Vec3i neighbour(const Vec3i& base, int index, const Vec3i& dims) {
+  const NeighbourBox box = neighbour_box(base, dims);
   Vec3i v{};
-  for (int a = 0; a < 3; ++a) v[a] = std::min<int64_t>(base[a] + ((index >> a) & 1), dims[a] - 1);
+  for (int a = 0; a < 3; ++a) v[a] = (index >> a) & 1 ? box.hi[a] : box.lo[a];
   return v;
 }
 

@@ -16,17 +16,6 @@ uint32_t pack_voxel(const VoxelFields& fields, const Formats& f) {
   return static_cast<uint32_t>(word);
 }
 
-VoxelFields unpack_voxel(uint32_t word, const Formats& f) {
-  const int D = f.density_bits, G = f.gradient_bits;
-  const uint64_t gmask = (uint64_t{1} << G) - 1;
-  const int64_t half = int64_t{1} << (G - 1);
-  VoxelFields v;
-  v.density = static_cast<int64_t>(word & ((uint64_t{1} << D) - 1));
-  for (int a = 0; a < 3; ++a) {
-    const int64_t raw = static_cast<int64_t>((uint64_t{word} >> (D + a * G)) & gmask);
-    v.gradient[a] = raw >= half ? raw - 2 * half : raw;  // sign extension
-  }
-  return v;
-}
+// unpack_voxel is inline in the header (eight words per sample).
 
 }  // namespace dmvr

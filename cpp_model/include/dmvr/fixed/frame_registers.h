@@ -19,6 +19,12 @@ struct TfEntry {
   bool operator==(const TfEntry&) const = default;
 };
 
+// One interval of interval classification: bounds u(D+W+1).W in interpolated-density units.
+struct IntervalRegister {
+  int64_t lo = 0, hi = 0;
+  TfEntry rgba;
+};
+
 struct FrameRegisters {
   Formats formats;
   int width = 0, height = 0;   // pixels
@@ -32,6 +38,13 @@ struct FrameRegisters {
   Vec3i light{}, half{};               // s(NF+2).NF unit vectors
   int64_t ka = 0, kd = 0, ks = 0;      // u(NF+1).NF
   int64_t grad_thresh2 = 0;            // squared, in the interpolated gradient's units (2W frac)
+  bool intervals = false;              // interval classification instead of the TF table
+  int interval_count = 0;              // 1..8 of `interval`
+  std::array<IntervalRegister, 8> interval{};
+  bool gmod = false;                   // gradient-magnitude modulation of opacity
+  int64_t gmod_lo = 0;                 // u(G+W+3).W, |g| units
+  int64_t gmod_gain = 0;               // u20
+  int gmod_shift = 0;                  // 0..40
   std::vector<TfEntry> tf;             // 2^D entries
   std::vector<int64_t> spec;           // 2^P + 1 entries, u(NF+1).NF
   std::vector<int64_t> rsqrt_seed;     // 3 * 2^(S-2) entries, u(R+1).R

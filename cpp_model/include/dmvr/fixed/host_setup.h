@@ -22,6 +22,10 @@ struct VoxelMapping {
   int gradient_exponent = 0;
 };
 
+// s_d of §8.4: max(0, bitlen(largest stored value) - density_bits). The float model's table
+// uses it too, so both models classify at the same densities.
+int density_shift(const Volume& volume, const Formats& f);
+
 VoxelMapping voxel_mapping(const Volume& volume, const std::vector<glm::dvec3>& gradients,
                            const Formats& f);
 

@@ -1,12 +1,13 @@
 // Illumination and combiner (docs/interfaces.md §8.6): Phong shading of the classified colour by
-// the normal from the interpolated gradient (rsqrt of §8.2), the per-frame LIGHT and HALF vectors
-// and the SPEC power table; then the combiner pairs the sample colour with the TF opacity.
+// the surface normal (surface_normal.h), the per-frame LIGHT and HALF vectors and the SPEC power
+// table; then the combiner pairs the sample colour with the (modulated) TF opacity.
 // Integers only.
 #pragma once
 
 #include <cstdint>
 
 #include "dmvr/fixed/frame_registers.h"
+#include "dmvr/fixed/surface_normal.h"
 
 namespace dmvr {
 
@@ -16,16 +17,15 @@ struct Colour {
   bool operator==(const Colour&) const = default;
 };
 
-// The sample colour. Without SHADE: the TF colour. With it, g = the interpolated gradient
-// s(G).W: g2 = Σ g_i²; g2 = 0 or g2 < GRAD_THRESH2 gives the ambient colour asr_rnd(c·KA, NF);
-// otherwise N_i = -asr_rnd(g_i·y, R + k - NF) from (y, k) = rsqrt(g2),
+// The sample colour. Without SHADE: the TF colour. With it: g2 = 0 or g2 < GRAD_THRESH2 gives
+// the ambient colour asr_rnd(c·KA, NF); otherwise, with the normal N,
 // ndl = max(0, asr_rnd(N·LIGHT, NF)), ndh = min(2^NF, max(0, asr_rnd(N·HALF, NF))),
 // spec = SPEC[i] + asr_rnd((SPEC[i+1] - SPEC[i])·f, NF - P) with i = ndh >> (NF - P),
 // f = ndh mod 2^(NF-P) (f = 0 at i = 2^P), and per channel
 // min(2^C, asr_rnd(c·(KA + asr_rnd(KD·ndl, NF)), NF) + asr_rnd(KS·spec, 2·NF - C)).
 // (The clamp of ndh to 2^NF keeps the table index in range when rounding makes |N| or |HALF|
 // slightly exceed 1; a shift 2·NF - C < 0 is an exact left shift.)
-Colour illuminate(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs);
+Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameRegisters& regs);
 
 // The combiner: sample colour and TF opacity (u(A+1).A) on to compositing.
 struct ShadedSample {

@@ -26,4 +26,8 @@ struct InterpolatedSample {
 InterpolatedSample interpolate(const std::array<uint32_t, 8>& words, const Vec3i& weight,
                                const Formats& f);
 
+// The density of interpolate(words, weight, f) alone, for samples that need no gradient.
+int64_t interpolate_density(const std::array<uint32_t, 8>& words, const Vec3i& weight,
+                            const Formats& f);
+
 }  // namespace dmvr

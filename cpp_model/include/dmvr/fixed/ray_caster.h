@@ -70,7 +70,12 @@ LatticeRange clip_lattice(const Vec3i& origin, const Vec3i& step, const Vec3i& v
 FixedRay cast_ray(const FrameRegisters& regs, int px, int py);
 
 // origin + k·step, exact (the value the incremental adder holds at lattice index k). Defined
-// for k in [0, k_first + count] (and any k whose position fits in s(pos_int).F).
-Vec3i sample_position(const FixedRay& ray, int64_t k);
+// for k in [0, k_first + count] (and any k whose position fits in s(pos_int).F). Inline: once
+// per sample.
+inline Vec3i sample_position(const FixedRay& ray, int64_t k) {
+  Vec3i p{};
+  for (int a = 0; a < 3; ++a) p[a] = ray.origin[a] + k * ray.step[a];
+  return p;
+}
 
 }  // namespace dmvr

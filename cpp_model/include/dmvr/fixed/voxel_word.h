@@ -22,6 +22,18 @@ struct VoxelFields {
 uint32_t pack_voxel(const VoxelFields& fields, const Formats& f);
 
 // Unpacks a word; the gradient fields are sign-extended. Bits above D + 3G are ignored.
-VoxelFields unpack_voxel(uint32_t word, const Formats& f);
+// Defined here, inline: interpolation unpacks eight words per sample.
+inline VoxelFields unpack_voxel(uint32_t word, const Formats& f) {
+  const int D = f.density_bits, G = f.gradient_bits;
+  const uint64_t gmask = (uint64_t{1} << G) - 1;
+  const int64_t half = int64_t{1} << (G - 1);
+  VoxelFields v;
+  v.density = static_cast<int64_t>(word & ((uint64_t{1} << D) - 1));
+  for (int a = 0; a < 3; ++a) {
+    const int64_t raw = static_cast<int64_t>((uint64_t{word} >> (D + a * G)) & gmask);
+    v.gradient[a] = (raw ^ half) - half;  // sign extension of the G-bit field, without a branch
+  }
+  return v;
+}
 
 }  // namespace dmvr
