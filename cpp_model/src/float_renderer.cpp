@@ -91,6 +91,10 @@ glm::dvec3 Lighting::shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 li
                            glm::dvec3 view) const {
   const double magnitude = glm::length(gradient);
   if (magnitude == 0.0 || magnitude < spec.gradient_threshold) return colour * spec.ambient;
+  if (map) {
+    const ReflectanceMap::Factors f = map->lookup(gradient);
+    return glm::min(colour * f.diffuse + f.specular, glm::dvec3(1.0));
+  }
   const glm::dvec3 normal = -gradient / magnitude;
   const double diffuse = std::max(0.0, glm::dot(normal, light));
   double specular = 0.0;
@@ -124,6 +128,11 @@ FloatRenderer::FloatRenderer(const Scene& scene, const FloatVolume& fv, const Fo
   lighting_.analytic_specular = scene.exact.analytic_specular;
   lighting_.specular_table = specular_table(scene.shading.shininess, hardware.spec_index_bits);
   light_dir_ = scene.shading.light_dir ? glm::normalize(*scene.shading.light_dir) : glm::dvec3(0);
+  if (scene.hardware.reflectance_map && !scene.exact.lighting) {
+    const glm::dvec3 view = -view_.forward;
+    lighting_.map.emplace(scene.shading, scene.shading.light_dir ? light_dir_ : view, view,
+                          hardware.refl_face_bits);
+  }
 }
 
 Rgba FloatRenderer::classify(double density, double previous) const {

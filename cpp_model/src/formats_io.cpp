@@ -35,6 +35,8 @@ void validate_formats(const Formats& f, const std::string& where) {
   require(f.dir_frac + f.rsqrt_frac <= 56, "dir_frac + rsqrt_frac must be at most 56");
   require(f.color_bits <= 2 * f.normal_frac, "color_bits must be at most 2 * normal_frac");
   require(f.tf_frac_bits <= f.weight_bits, "tf_frac_bits must be at most weight_bits");
+  // The reflectance map's bilinear sum: entries u(NF+2).NF times two weights of NF bits.
+  require(3 * f.normal_frac <= 57, "3 * normal_frac must be at most 57");
 }
 
 Formats load_formats(const std::filesystem::path& file) {
@@ -74,16 +76,20 @@ Formats load_formats(const std::filesystem::path& file) {
   return f;
 }
 
+std::vector<std::string> config_names() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(DMVR_CONFIG_DIR))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 std::filesystem::path config_file(const std::string& name) {
   const std::filesystem::path dir = DMVR_CONFIG_DIR;
   const std::filesystem::path file = dir / (name + ".json");
   if (std::filesystem::exists(file)) return file;
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
   std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  for (const auto& n : config_names()) list += (list.empty() ? "" : ", ") + n;
   throw Error("configuration '" + name + "' not found in " + dir.string() + " (there: " + list +
               ")");
 }

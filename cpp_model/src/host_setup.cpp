@@ -9,6 +9,7 @@
 #include "dmvr/float_renderer.h"
 #include "dmvr/fixed/voxel_word.h"
 #include "dmvr/gradient.h"
+#include "dmvr/reflectance_map.h"
 #include "dmvr/fixed_ops.h"
 #include "dmvr/transfer_function.h"
 #include "dmvr/view.h"
@@ -182,6 +183,14 @@ FrameRegisters make_frame_registers(const Scene& scene, const Volume& volume,
 
   for (double s : specular_table(scene.shading.shininess, f.spec_index_bits))
     r.spec.push_back(to_fixed(s, f.normal_frac));
+  r.refl_map = scene.hardware.reflectance_map;
+  if (r.refl_map) {
+    const ReflectanceMap map(scene.shading, light, view_vec, f.refl_face_bits);
+    for (const ReflectanceMap::Factors& e : map.entries()) {
+      r.refl_diffuse.push_back(to_fixed(e.diffuse, f.normal_frac));
+      r.refl_specular.push_back(to_fixed(e.specular, f.normal_frac));
+    }
+  }
   r.rsqrt_seed = make_rsqrt_seed(f);
   return r;
 }

@@ -315,10 +315,16 @@ Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file) 
     e.boolean("per_ray_view", scene.exact.per_ray_view);
     e.boolean("analytic_specular", scene.exact.analytic_specular);
     e.boolean("transfer_function", scene.exact.transfer_function);
+    e.boolean("lighting", scene.exact.lighting);
     e.finish();
   }
-  // Hardware options arrive with the fixed and RTL models; until then every key is unknown.
-  r.child("hardware").finish();
+  {
+    ObjectReader h = r.child("hardware");
+    h.boolean("reflectance_map", scene.hardware.reflectance_map);
+    h.finish();
+  }
+  if (scene.hardware.reflectance_map && !scene.shading.enabled)
+    r.fail_at("hardware.reflectance_map", "needs a \"shading\" block");
   r.finish();
   return scene;
 }

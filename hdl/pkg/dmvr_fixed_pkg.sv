@@ -26,6 +26,7 @@ package dmvr_fixed_pkg;
   localparam int unsigned NORMAL_FRAC /*verilator public*/ = 14;
   localparam int unsigned SPEC_INDEX_BITS /*verilator public*/ = 8;
   localparam int unsigned TF_FRAC_BITS /*verilator public*/ = 8;
+  localparam int unsigned REFL_FACE_BITS /*verilator public*/ = 5;
 
   // The operations work on 64-bit signed values; their C++ twins (same names) state the
   // operand ranges in which neither side overflows. Shift amounts are constants where the

@@ -29,15 +29,6 @@ namespace {
 using dmvr::FrameRegisters;
 using dmvr::TfEntry;
 
-std::vector<std::string> configs() {
-  std::vector<std::string> names;
-  for (const auto& e :
-       std::filesystem::directory_iterator(dmvr::config_file("default").parent_path()))
-    names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 class Modes : public ::testing::TestWithParam<std::string> {
  protected:
   const dmvr::Formats f = dmvr::load_formats(dmvr::config_file(GetParam()));
@@ -181,7 +172,7 @@ TEST_P(Modes, FixedGradientModulationAgainstFloat) {
               worst);
 }
 
-INSTANTIATE_TEST_SUITE_P(Configs, Modes, ::testing::ValuesIn(configs()),
+INSTANTIATE_TEST_SUITE_P(Configs, Modes, ::testing::ValuesIn(dmvr::config_names()),
                          [](const auto& info) { return info.param; });
 
 // Whole images: a sphere whose only opaque interval is one density value renders as a visible

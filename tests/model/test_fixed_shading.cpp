@@ -47,15 +47,6 @@ using dmvr::VoxelFields;
 // ---------------------------------------------------------------------------------------------
 // Configurations, seeds, random numbers, error reports
 
-std::vector<std::string> configuration_names() {
-  std::vector<std::string> names;
-  for (const auto& e :
-       std::filesystem::directory_iterator(dmvr::config_file("default").parent_path()))
-    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // Seed of the running test: FNV-1a of its full name mixed with the base (fixed default, or
 // $DMVR_SEED, decimal or 0x...), so one base repeats every test of a run.
 uint64_t test_seed() {
@@ -1125,16 +1116,16 @@ TEST_P(Mip, PixelAgainstFloat) {
 
 auto config_name = [](const ::testing::TestParamInfo<std::string>& info) { return info.param; };
 
-INSTANTIATE_TEST_SUITE_P(Configs, VoxelWord, ::testing::ValuesIn(configuration_names()),
+INSTANTIATE_TEST_SUITE_P(Configs, VoxelWord, ::testing::ValuesIn(dmvr::config_names()),
                          config_name);
-INSTANTIATE_TEST_SUITE_P(Configs, Interpolate, ::testing::ValuesIn(configuration_names()),
+INSTANTIATE_TEST_SUITE_P(Configs, Interpolate, ::testing::ValuesIn(dmvr::config_names()),
                          config_name);
-INSTANTIATE_TEST_SUITE_P(Configs, Classify, ::testing::ValuesIn(configuration_names()),
+INSTANTIATE_TEST_SUITE_P(Configs, Classify, ::testing::ValuesIn(dmvr::config_names()),
                          config_name);
-INSTANTIATE_TEST_SUITE_P(Configs, Illuminate, ::testing::ValuesIn(configuration_names()),
+INSTANTIATE_TEST_SUITE_P(Configs, Illuminate, ::testing::ValuesIn(dmvr::config_names()),
                          config_name);
-INSTANTIATE_TEST_SUITE_P(Configs, Composite, ::testing::ValuesIn(configuration_names()),
+INSTANTIATE_TEST_SUITE_P(Configs, Composite, ::testing::ValuesIn(dmvr::config_names()),
                          config_name);
-INSTANTIATE_TEST_SUITE_P(Configs, Mip, ::testing::ValuesIn(configuration_names()), config_name);
+INSTANTIATE_TEST_SUITE_P(Configs, Mip, ::testing::ValuesIn(dmvr::config_names()), config_name);
 
 }  // namespace

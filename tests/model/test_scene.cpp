@@ -60,8 +60,9 @@ TEST(Scene, ReadsEveryKey) {
     "shading": {"ambient": 0.1, "diffuse": 0.2, "specular": 0.3, "shininess": 8,
                 "light_dir": [0, 1, 0], "gradient_threshold": 2},
     "sampling": {"step": 0.25}, "mode": "mip", "early_ray_termination": 0.5,
-    "exact": {"per_ray_view": true, "analytic_specular": true, "transfer_function": true},
-    "hardware": {}})");
+    "exact": {"per_ray_view": true, "analytic_specular": true, "transfer_function": true,
+              "lighting": true},
+    "hardware": {"reflectance_map": true}})");
   const dmvr::Scene s = dmvr::parse_scene(doc, "t.json");
   EXPECT_EQ(s.volume.size, glm::ivec3(41, 42, 43));
   EXPECT_EQ(s.volume.bits, 16);
@@ -76,7 +77,9 @@ TEST(Scene, ReadsEveryKey) {
   EXPECT_EQ(s.shading.gradient_threshold, 2.0);
   EXPECT_EQ(s.step, 0.25);
   EXPECT_EQ(s.mode, dmvr::RenderMode::mip);
-  EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular && s.exact.transfer_function);
+  EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular && s.exact.transfer_function &&
+              s.exact.lighting);
+  EXPECT_TRUE(s.hardware.reflectance_map);
   EXPECT_TRUE(s.intervals.empty());
   EXPECT_FALSE(s.gradient_modulation);
 }
@@ -138,6 +141,8 @@ TEST(Scene, EveryMistakeNamesItsKey) {
       {R"({"early_ray_termination": 1.5})", {"early_ray_termination", "out of range"}},
       {R"({"exact": {"per_ray_view": 1}})", {"exact.per_ray_view", "true or false"}},
       {R"({"hardware": {"pipelines": 4}})", {"hardware.pipelines", "unknown key"}},
+      {R"({"hardware": {"reflectance_map": true}})", {"hardware.reflectance_map", "shading"}},
+      {R"({"exact": {"lighting": 0}})", {"exact.lighting", "true or false"}},
       {R"({"volume": {"synthetic": "torus"}})", {"volume.synthetic", "torus"}},
       {R"({"volume": {"synthetic": "sphere", "size": 0}})", {"volume.size"}},
       {R"({"volume": {"synthetic": "sphere", "size": [4, 4]}})", {"volume.size"}},

@@ -2,16 +2,19 @@
 // accuracy reference of the fixed model. Same lattice, same clamped neighbours, same trilinear
 // interpolation of density and of per-voxel gradients, same lighting, same tables (their sizes
 // from the configuration's Formats); the scene's `exact` switches replace what the hardware
-// approximates (constant view vector, table specular power, table transfer function).
+// approximates (constant view vector, table specular power, table transfer function,
+// reflectance map).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "dmvr/formats.h"
 #include "dmvr/image.h"
+#include "dmvr/reflectance_map.h"
 #include "dmvr/render_frame.h"
 #include "dmvr/scene.h"
 #include "dmvr/transfer_function.h"
@@ -41,11 +44,13 @@ double sample_density(const FloatVolume& fv, glm::dvec3 voxel_pos);
 glm::dvec3 sample_gradient(const FloatVolume& fv, glm::dvec3 voxel_pos);
 
 // Phong lighting of DESIGN §2.2: c = c_tf·(ka + kd·max(0, N·L)) + ks·max(0, N·H)^n, clamped,
-// N = -g/|g|; only ambient below the gradient threshold.
+// N = -g/|g|; only ambient below the gradient threshold. With a reflectance map, its bilinear
+// lookup gives the two factors instead.
 struct Lighting {
   ShadingSpec spec;
   bool analytic_specular = false;
   std::vector<double> specular_table;  // x^n at x = i/(size-1), linearly interpolated
+  std::optional<ReflectanceMap> map;
   double specular_power(double n_dot_h) const;
   glm::dvec3 shade(glm::dvec3 colour, glm::dvec3 gradient, glm::dvec3 light,
                    glm::dvec3 view) const;

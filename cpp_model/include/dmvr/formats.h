@@ -22,7 +22,8 @@ namespace dmvr {
   X(newton_steps, NEWTON_STEPS, 0, 4)         \
   X(normal_frac, NORMAL_FRAC, 6, 24)          \
   X(spec_index_bits, SPEC_INDEX_BITS, 2, 12)  \
-  X(tf_frac_bits, TF_FRAC_BITS, 0, 16)
+  X(tf_frac_bits, TF_FRAC_BITS, 0, 16)        \
+  X(refl_face_bits, REFL_FACE_BITS, 1, 8)
 
 struct Formats {
 #define DMVR_FORMAT_MEMBER(key, constant, lo, hi) int key = 0;
@@ -49,6 +50,7 @@ inline constexpr Formats kDefaultFormats = {
     .normal_frac = 14,
     .spec_index_bits = 8,
     .tf_frac_bits = 8,
+    .refl_face_bits = 5,
 };
 
 }  // namespace dmvr

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "dmvr/formats.h"
 
@@ -16,6 +17,9 @@ void validate_formats(const Formats& f, const std::string& where);
 Formats load_formats(const std::filesystem::path& file);
 
 // hdl/configs/NAME.json of this source tree; an error lists the configurations there.
+// The names of the configurations in DMVR_CONFIG_DIR (hdl/configs), sorted.
+std::vector<std::string> config_names();
+
 std::filesystem::path config_file(const std::string& name);
 
 }  // namespace dmvr

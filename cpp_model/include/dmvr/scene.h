@@ -65,8 +65,14 @@ struct ExactSwitches {
   bool per_ray_view = false;       // V from each ray instead of one per frame
   bool analytic_specular = false;  // pow() instead of the specular power table
   bool transfer_function = false;  // the piecewise-linear function instead of the table
+  bool lighting = false;           // direct Phong instead of the reflectance map
   // Every switch on: the algorithm without the hardware's approximations.
-  static constexpr ExactSwitches all() { return {true, true, true}; }
+  static constexpr ExactSwitches all() { return {true, true, true, true}; }
+};
+
+// Options of the hardware that change its algorithm (the `hardware` block).
+struct HardwareOptions {
+  bool reflectance_map = false;  // illumination from a cube map indexed by the normal
 };
 
 struct Scene {
@@ -81,6 +87,7 @@ struct Scene {
   RenderMode mode = RenderMode::composite;
   double early_ray_termination = 1.0;  // accumulated opacity at which a ray stops
   ExactSwitches exact;
+  HardwareOptions hardware;
 };
 
 // Parses and validates; resolves the volume path against the scene file, then $DMVR_DATA.

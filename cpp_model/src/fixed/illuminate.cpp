@@ -19,13 +19,10 @@ Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameReg
   const Colour tf_colour{{tf.r, tf.g, tf.b}};
   if (!regs.shade) return tf_colour;
   const Formats& fm = regs.formats;
-  const int NF = fm.normal_frac, C = fm.color_bits, P = fm.spec_index_bits;
+  const int NF = fm.normal_frac, P = fm.spec_index_bits;
 
-  Colour out;
-  if (normal.g2 == 0 || normal.g2 < regs.grad_thresh2) {
-    for (int i = 0; i < 3; ++i) out.c[i] = asr_rnd(tf_colour.c[i] * regs.ka, NF);
-    return out;
-  }
+  if (normal.g2 == 0 || normal.g2 < regs.grad_thresh2)
+    return light_colour(tf_colour, regs.ka, 0, fm);
   int64_t dot_l = 0, dot_h = 0;
   for (int a = 0; a < 3; ++a) {
     dot_l += normal.n[a] * regs.light[a];
@@ -44,9 +41,15 @@ Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameReg
     spec += asr_rnd((regs.spec[si + 1] - regs.spec[si]) * frac, static_cast<unsigned>(NF - P));
 
   const int64_t diffuse = regs.ka + asr_rnd(regs.kd * ndl, NF);  // u.NF
-  const int64_t specular = shift_rnd(regs.ks * spec, 2 * NF - C);  // u.C
-  for (int c = 0; c < 3; ++c)
-    out.c[c] = min_of(int64_t{1} << C, asr_rnd(tf_colour.c[c] * diffuse, NF) + specular);
+  return light_colour(tf_colour, diffuse, regs.ks * spec, fm);
+}
+
+Colour light_colour(const Colour& c, int64_t diffuse, int64_t specular, const Formats& f) {
+  const int NF = f.normal_frac, C = f.color_bits;
+  const int64_t specular_c = shift_rnd(specular, 2 * NF - C);  // u.C
+  Colour out;
+  for (int i = 0; i < 3; ++i)
+    out.c[i] = min_of(int64_t{1} << C, asr_rnd(c.c[i] * diffuse, NF) + specular_c);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include "dmvr/fixed/illuminate.h"
 #include "dmvr/fixed/interpolate.h"
 #include "dmvr/fixed/ray_caster.h"
+#include "dmvr/fixed/reflectance_map.h"
 #include "dmvr/fixed/sample_address.h"
 #include "dmvr/fixed/surface_normal.h"
 
@@ -51,13 +52,18 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
     // A transparent sample leaves the accumulators as they are; it is not shaded (and the
     // model skips its gradient, which the hardware interpolates regardless).
     if (tf.a == 0) continue;
+    InterpolatedSample full;
     SurfaceNormal normal;
     if (regs.shade || regs.gmod) {
-      normal = surface_normal(interpolate(n.words, n.weight, regs.formats).gradient, regs);
+      full = interpolate(n.words, n.weight, regs.formats);
+      // The reflectance map needs no normal; modulation needs the magnitude.
+      if (regs.gmod || !regs.refl_map) normal = surface_normal(full.gradient, regs);
       tf.a = modulate_opacity(tf.a, normal.magnitude, regs);
       if (tf.a == 0) continue;
     }
-    if (composite(acc, combine(tf, illuminate(tf, normal, regs)), regs)) {
+    const Colour colour = regs.refl_map ? illuminate_mapped(tf, full.gradient, regs)
+                                        : illuminate(tf, normal, regs);
+    if (composite(acc, combine(tf, colour), regs)) {
       out.terminated = k < last;
       break;
     }

@@ -47,6 +47,9 @@ struct FrameRegisters {
   int gmod_shift = 0;                  // 0..40
   std::vector<TfEntry> tf;             // 2^D entries
   std::vector<int64_t> spec;           // 2^P + 1 entries, u(NF+1).NF
+  bool refl_map = false;               // illumination from the reflectance map (§8.6)
+  std::vector<int64_t> refl_diffuse;   // 6·(2^M + 1)^2 entries, u(NF+2).NF
+  std::vector<int64_t> refl_specular;  // the same, u(NF+1).NF
   std::vector<int64_t> rsqrt_seed;     // 3 * 2^(S-2) entries, u(R+1).R
 };
 

@@ -27,6 +27,11 @@ struct Colour {
 // slightly exceed 1; a shift 2·NF - C < 0 is an exact left shift.)
 Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameRegisters& regs);
 
+// The colour from the two lighting factors, diffuse (ambient included) u.NF and specular u.2NF:
+// per channel min(2^C, asr_rnd(c·diffuse, NF) + asr_rnd(specular, 2·NF - C)). Both variants
+// of the illumination end here.
+Colour light_colour(const Colour& c, int64_t diffuse, int64_t specular, const Formats& f);
+
 // The combiner: sample colour and TF opacity (u(A+1).A) on to compositing.
 struct ShadedSample {
   Colour colour;

@@ -1,0 +1,62 @@
+#include "dmvr/fixed/reflectance_map.h"
+
+#include "dmvr/fixed/rsqrt.h"
+#include "dmvr/fixed_ops.h"
+
+namespace dmvr {
+namespace {
+
+int64_t abs_of(int64_t x) { return x < 0 ? -x : x; }
+
+// Cell index and fraction (u.NF) of a face coordinate u (s.NF, about [-1, 1]).
+struct Cell {
+  int64_t index, frac;
+};
+Cell cell(int64_t u, int NF, int M) {
+  int64_t x = (u + (int64_t{1} << NF)) * (int64_t{1} << (M - 1));
+  const int64_t top = int64_t{1} << (M + NF);
+  x = x < 0 ? 0 : x > top ? top : x;
+  int64_t i = x >> NF;
+  if (i > (int64_t{1} << M) - 1) i = (int64_t{1} << M) - 1;
+  return {i, x - (i << NF)};
+}
+
+}  // namespace
+
+MapFactors reflectance_factors(const int64_t gradient[3], const FrameRegisters& regs) {
+  const Formats& f = regs.formats;
+  const int NF = f.normal_frac, M = f.refl_face_bits;
+  int a = 0;
+  for (int k = 1; k < 3; ++k)
+    if (abs_of(gradient[k]) > abs_of(gradient[a])) a = k;
+  const int b = a == 2 ? 0 : a + 1, c = b == 2 ? 0 : b + 1;  // the next two axes, cyclically
+  const int64_t major = gradient[a];
+  const RsqrtResult r = rsqrt(static_cast<uint64_t>(major * major), f, regs.rsqrt_seed);
+  const unsigned sh = static_cast<unsigned>(f.rsqrt_frac + r.k - NF);
+  const Cell cu = cell(asr_rnd(-gradient[b] * r.y, sh), NF, M);
+  const Cell cv = cell(asr_rnd(-gradient[c] * r.y, sh), NF, M);
+  const int64_t side = (int64_t{1} << M) + 1, face = 2 * a + (major > 0 ? 1 : 0);
+  const int64_t one = int64_t{1} << NF;
+  auto blend = [&](const std::vector<int64_t>& e) {
+    auto at = [&](int64_t di, int64_t dj) {
+      return e[static_cast<std::size_t>((face * side + cv.index + dj) * side + cu.index + di)];
+    };
+    const int64_t row0 = at(0, 0) * (one - cu.frac) + at(1, 0) * cu.frac;
+    const int64_t row1 = at(0, 1) * (one - cu.frac) + at(1, 1) * cu.frac;
+    return asr_rnd(row0 * (one - cv.frac) + row1 * cv.frac, static_cast<unsigned>(2 * NF));
+  };
+  return {blend(regs.refl_diffuse), blend(regs.refl_specular)};
+}
+
+Colour illuminate_mapped(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs) {
+  const Colour tf_colour{{tf.r, tf.g, tf.b}};
+  if (!regs.shade) return tf_colour;
+  int64_t g2 = 0;
+  for (int a = 0; a < 3; ++a) g2 += gradient[a] * gradient[a];
+  if (g2 == 0 || g2 < regs.grad_thresh2) return light_colour(tf_colour, regs.ka, 0, regs.formats);
+  const MapFactors m = reflectance_factors(gradient, regs);
+  return light_colour(tf_colour, m.diffuse, m.specular * (int64_t{1} << regs.formats.normal_frac),
+                      regs.formats);
+}
+
+}  // namespace dmvr
