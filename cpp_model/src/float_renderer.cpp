@@ -119,7 +119,7 @@ FloatRenderer::FloatRenderer(const Scene& scene, const FloatVolume& fv, const Fo
       fv_(fv),
       view_(make_view(scene.camera, *fv.volume)),
       tf_(scene.transfer_function, fv.volume->max_stored()),
-      table_(tf_, hardware.density_bits, density_shift(*fv.volume, hardware), scene.step,
+      table_(tf_, hardware.density_bits, density_range(*fv.volume), scene.step,
              scene.mode == RenderMode::mip),
       interpolate_table_(hardware.tf_frac_bits > 0) {
   const Volume& v = *fv.volume;
@@ -140,7 +140,7 @@ Rgba FloatRenderer::classify(double density, double previous) const {
   if (!scene_.intervals.empty())
     return classify_intervals(scene_.intervals, std::min(density, previous),
                               std::max(density, previous), scene_.step, mip);
-  if (!scene_.exact.transfer_function) return table_.lookup(density, interpolate_table_);
+  if (!scene_.exact.transfer_function) return table_.lookup(table_.position(density), interpolate_table_);
   Rgba c = tf_(density);
   if (!mip) c[3] = correct_opacity(c[3], scene_.step);
   return c;

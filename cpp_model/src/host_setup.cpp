@@ -31,15 +31,15 @@ Vec3i to_fixed(glm::dvec3 v, int frac) {
 
 }  // namespace
 
-int density_shift(const Volume& volume, const Formats& f) {
+int64_t density_range(const Volume& volume) {
   const uint16_t vmax = *std::max_element(volume.voxels.begin(), volume.voxels.end());
-  return std::max(0, bit_length(vmax) - f.density_bits);
+  return (int64_t{1} << std::max(1, bit_length(vmax))) - 1;
 }
 
 VoxelMapping voxel_mapping(const Volume& volume, const std::vector<glm::dvec3>& gradients,
                            const Formats& f) {
   VoxelMapping m;
-  m.density_shift = density_shift(volume, f);
+  m.density_range = density_range(volume);
   double gmax = 0.0;
   for (const glm::dvec3& g : gradients)
     gmax = std::max({gmax, std::abs(g.x), std::abs(g.y), std::abs(g.z)});
@@ -60,7 +60,9 @@ std::vector<uint32_t> make_voxel_words(const Volume& volume,
   std::vector<uint32_t> words(volume.count());
   for (std::size_t i = 0; i < words.size(); ++i) {
     VoxelFields v;
-    v.density = sat_u(asr_rnd(volume.voxels[i], mapping.density_shift), f.density_bits);
+    // round(v·(2^D - 1)/R_v), half up, in integers; v <= R_v keeps it within D bits.
+    const int64_t entries = (int64_t{1} << f.density_bits) - 1, range = mapping.density_range;
+    v.density = (2 * int64_t{volume.voxels[i]} * entries + range) / (2 * range);
     for (int a = 0; a < 3; ++a)
       v.gradient[a] = sat_s(std::llround(std::ldexp(gradients[i][a], mapping.gradient_exponent)),
                             f.gradient_bits);
@@ -148,13 +150,14 @@ FrameRegisters make_frame_registers(const Scene& scene, const Volume& volume,
             to_fixed(c[2], f.color_bits), to_fixed(c[3], f.alpha_bits)};
   };
   const TransferTable table(TransferFunction(scene.transfer_function, volume.max_stored()),
-                            f.density_bits, mapping.density_shift, scene.step, r.mip);
+                            f.density_bits, mapping.density_range, scene.step, r.mip);
   for (const Rgba& c : table.entries()) r.tf.push_back(entry(c));
 
   // Interval bounds in interpolated-density units, saturated just above the largest density.
   r.intervals = !scene.intervals.empty();
   r.interval_count = static_cast<int>(scene.intervals.size());
-  const double per_stored = std::ldexp(1.0, f.weight_bits - mapping.density_shift);
+  const double per_stored = std::ldexp(double((int64_t{1} << f.density_bits) - 1), f.weight_bits) /
+                            double(mapping.density_range);
   const int64_t above_all = ((int64_t{1} << f.density_bits) - 1) * (int64_t{1} << f.weight_bits) + 1;
   for (std::size_t i = 0; i < scene.intervals.size(); ++i) {
     const ClassInterval& in = scene.intervals[i];

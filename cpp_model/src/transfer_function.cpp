@@ -28,18 +28,19 @@ double correct_opacity(double alpha, double step) {
   return 1.0 - std::pow(1.0 - alpha, step);
 }
 
-TransferTable::TransferTable(const TransferFunction& tf, int index_bits, int shift, double step,
-                             bool mip)
-    : entries_(std::size_t{1} << index_bits), shift_(shift) {
+TransferTable::TransferTable(const TransferFunction& tf, int index_bits, int64_t range,
+                             double step, bool mip)
+    : entries_(std::size_t{1} << index_bits),
+      entries_per_stored_(double(entries_.size() - 1) / double(range)) {
   for (std::size_t j = 0; j < entries_.size(); ++j) {
-    entries_[j] = tf(std::ldexp(double(j), shift));
+    entries_[j] = tf(double(j) / entries_per_stored_);
     if (!mip) entries_[j][3] = correct_opacity(entries_[j][3], step);
   }
 }
 
-Rgba TransferTable::lookup(double density, bool interpolate) const {
+Rgba TransferTable::lookup(double position, bool interpolate) const {
   const double last = double(entries_.size() - 1);
-  const double x = std::clamp(std::ldexp(density, -shift_), 0.0, last);
+  const double x = std::clamp(position, 0.0, last);
   if (!interpolate) return entries_[static_cast<std::size_t>(std::floor(x + 0.5))];
   const std::size_t j = static_cast<std::size_t>(x);
   if (j + 1 == entries_.size()) return entries_[j];

@@ -37,8 +37,12 @@ class Modes : public ::testing::TestWithParam<std::string> {
     return std::uniform_int_distribution<int64_t>(lo, hi)(rng);
   }
   double real(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  dmvr::VoxelMapping identity(int gradient_exponent = 0) const {
+    return {(int64_t{1} << f.density_bits) - 1, gradient_exponent};
+  }
   int64_t density_top() const { return ((int64_t{1} << f.density_bits) - 1) << f.weight_bits; }
-  // Registers from the host set-up for a scene over a 2x2x2 volume with the given mapping.
+  // Registers from the host set-up for a scene over a 2x2x2 volume with the given mapping
+  // (by default one stored unit per table entry, so interpolated densities are stored·2^W).
   FrameRegisters registers(const dmvr::Scene& scene, dmvr::VoxelMapping mapping) const {
     dmvr::Volume v = dmvr::make_constant({2, 2, 2}, 8, 0);
     return dmvr::make_frame_registers(scene, v, mapping, f);
@@ -52,7 +56,7 @@ class Modes : public ::testing::TestWithParam<std::string> {
 TEST_P(Modes, FixedSurfaceNormalMagnitudeAndDirection) {
   dmvr::Scene scene;
   scene.shading.enabled = true;
-  const FrameRegisters rg = registers(scene, {});
+  const FrameRegisters rg = registers(scene, identity());
   const int64_t gmax = (int64_t{1} << (f.gradient_bits - 1 + f.weight_bits)) - 1;
   const double eps = std::ldexp(32.0, -f.rsqrt_frac);
   double worst = 0.0;
@@ -96,7 +100,7 @@ TEST_P(Modes, FixedClassifyIntervalsAgainstFloat) {
       scene.intervals.push_back({std::max(0.0, lo), std::max(0.0, lo) + width,
                                  {real(0, 1), real(0, 1), real(0, 1), real(0, 1)}});
     }
-    const FrameRegisters rg = registers(scene, {});
+    const FrameRegisters rg = registers(scene, identity());
     ASSERT_TRUE(rg.intervals);
     const bool mip = scene.mode == dmvr::RenderMode::mip;
     for (int i = 0; i < 400; ++i) {
@@ -126,7 +130,7 @@ TEST_P(Modes, FixedClassifyIntervalsAgainstFloat) {
   // A zero-width interval between two samples, and nothing either side of it.
   dmvr::Scene one;
   one.intervals = {{100, 100, {1, 1, 1, 1}}};
-  const FrameRegisters rg = registers(one, {});
+  const FrameRegisters rg = registers(one, identity());
   const int64_t at = int64_t{100} << f.weight_bits;
   EXPECT_GT(dmvr::classify(at - 5, at + 7, rg).a, 0);
   EXPECT_GT(dmvr::classify(at + 7, at - 5, rg).a, 0);
@@ -145,7 +149,7 @@ TEST_P(Modes, FixedGradientModulationAgainstFloat) {
     const int e = int(range(-4, 6));
     const double low = frame % 4 == 0 ? 0.0 : real(0, 50), high = low + std::exp(real(-3, 5));
     scene.gradient_modulation = dmvr::GradientModulation{low, high};
-    const FrameRegisters rg = registers(scene, {0, e});
+    const FrameRegisters rg = registers(scene, identity(e));
     ASSERT_TRUE(rg.gmod);
     const double units = std::ldexp(1.0, e + f.weight_bits);  // |g| units per stored unit
     const double range_units = (high - low) * units;
@@ -165,7 +169,7 @@ TEST_P(Modes, FixedGradientModulationAgainstFloat) {
     }
   }
   // Without modulation the opacity passes unchanged.
-  const FrameRegisters off = registers(dmvr::Scene{}, {});
+  const FrameRegisters off = registers(dmvr::Scene{}, identity());
   EXPECT_FALSE(off.gmod);
   EXPECT_EQ(dmvr::modulate_opacity(1234, 0, off), 1234);
   std::printf("%-8s gradient modulation: worst error %.2f of the bound\n", GetParam().c_str(),

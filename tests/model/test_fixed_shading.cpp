@@ -206,7 +206,7 @@ int bit_length(uint64_t v) {
 }
 
 // The host mapping of §8.4 (host_setup) through pack_voxel: density field
-// sat_u(asr_rnd(v, s_d), D) with s_d = max(0, bitlen(vmax) - D), gradient field within half an
+// round(v·(2^D - 1)/R_v) half up with R_v = 2^bitlen(vmax) - 1, gradient field within half an
 // LSB of g·2^e, e the largest exponent keeping every component within 2^(G-1) - 1.
 TEST_P(VoxelWord, HostMappingOfAVolume) {
   Rand r(test_seed());
@@ -217,21 +217,22 @@ TEST_P(VoxelWord, HostMappingOfAVolume) {
     const int top = trial % 2 == 0 ? static_cast<int>(r.range(1, 16)) : 8;
     vol.voxels.resize(vol.count());
     for (auto& v : vol.voxels) v = static_cast<uint16_t>(r.range(0, pow2(top) - 1));
-    vol.voxels[3] = static_cast<uint16_t>(pow2(top) - 1);  // vmax: rounds up to 2^D, saturates
+    vol.voxels[3] = static_cast<uint16_t>(pow2(top) - 1);  // vmax: the last entry exactly
     const std::vector<glm::dvec3> grads =
         dmvr::voxel_gradients(vol, trial < 3 ? dmvr::GradientFilter::central
                                              : dmvr::GradientFilter::sobel);
     const dmvr::VoxelMapping m = dmvr::voxel_mapping(vol, grads, f);
     const uint16_t vmax = *std::max_element(vol.voxels.begin(), vol.voxels.end());
-    const int sd = std::max(0, bit_length(vmax) - D());
-    EXPECT_EQ(m.density_shift, sd);
+    const int64_t range = pow2(bit_length(vmax)) - 1;
+    EXPECT_EQ(m.density_range, range);
     const std::vector<uint32_t> words = dmvr::make_voxel_words(vol, grads, m, f);
     ASSERT_EQ(words.size(), vol.count());
     double gmax = 0.0;
     int64_t field_max = 0;
     for (std::size_t i = 0; i < words.size(); ++i) {
       const VoxelFields v = dmvr::unpack_voxel(words[i], f);
-      ASSERT_EQ(v.density, dmvr::sat_u(dmvr::asr_rnd(vol.voxels[i], sd), D())) << i;
+      const double exact = double(vol.voxels[i]) * double(density_max()) / double(range);
+      ASSERT_EQ(v.density, int64_t(std::floor(exact + 0.5))) << i;
       for (int a = 0; a < 3; ++a) {
         const double want = std::ldexp(grads[i][a], m.gradient_exponent);
         ASSERT_LE(std::abs(double(v.gradient[a]) - want), 0.5 + kSlack) << i << " axis " << a;
@@ -380,23 +381,27 @@ TEST_P(Interpolate, ConstantMaximalAndZeroWordsAreExact) {
 // ---------------------------------------------------------------------------------------------
 // §8.5 classification
 
-// A transfer function, the stored-density scale of the table (s_d) and the step.
+// A transfer function, the stored value of the table's last entry (R_v) and the step.
 struct TfCase {
   std::vector<dmvr::TransferPoint> points;  // empty: the float model's default ramp
   double max_stored = 255.0;
-  int sd = 0;
+  int64_t range = 255;
   double step = 1.0;
   bool mip = false;
 };
 
 class Classify : public ConfigTest {
  protected:
+  // Stored density of a (fractional) table position: x·R_v/(2^D - 1).
+  double stored(const TfCase& c, double x) const {
+    return x * double(c.range) / double(density_max());
+  }
   TfCase random_case(Rand& r) const {
     TfCase c;
-    const int max_sd = std::min(16 - D(), 4);
-    c.sd = max_sd <= 0 ? 0 : static_cast<int>(r.range(0, max_sd));
-    c.max_stored = D() + c.sd <= 8 ? 255.0 : 65535.0;
-    const double top = double((pow2(D()) - 1) * pow2(c.sd));
+    const int len = static_cast<int>(r.range(std::max(1, D() - 2), std::min(16, D() + 4)));
+    c.range = pow2(len) - 1;
+    c.max_stored = len <= 8 ? 255.0 : 65535.0;
+    const double top = double(c.range);
     const double steps[] = {0.25, 0.5, 1.0, 2.0};
     c.step = steps[r.range(0, 3)];
     c.mip = r.chance(0.25);
@@ -407,7 +412,7 @@ class Classify : public ConfigTest {
     std::sort(d.begin(), d.end());
     // Mostly smooth functions (segments of at least 8 table entries), some steep ones; no
     // vertical steps.
-    const double gap = r.chance(0.7) ? std::ldexp(8.0, c.sd) : 1.0;
+    const double gap = r.chance(0.7) ? stored(c, 8.0) : 1.0;
     for (int i = 1; i < n; ++i) d[i] = std::max(d[i], d[i - 1] + gap);
     for (int i = 0; i < n; ++i)
       c.points.push_back({d[i], {r.real(0, 1), r.real(0, 1), r.real(0, 1),
@@ -420,7 +425,7 @@ class Classify : public ConfigTest {
     const dmvr::TransferFunction tf(c.points, c.max_stored);
     std::vector<TfEntry> t(std::size_t(pow2(D())));
     for (std::size_t j = 0; j < t.size(); ++j) {
-      const dmvr::Rgba v = tf(std::ldexp(double(j), c.sd));
+      const dmvr::Rgba v = tf(stored(c, double(j)));
       const double a = c.mip ? v[3] : dmvr::correct_opacity(v[3], c.step);
       t[j] = {std::llround(std::ldexp(v[0], C())), std::llround(std::ldexp(v[1], C())),
               std::llround(std::ldexp(v[2], C())), std::llround(std::ldexp(a, A()))};
@@ -437,7 +442,7 @@ class Classify : public ConfigTest {
   // The float model's classification step: the same table in double precision, looked up at
   // the same density as the hardware does (nearest entry, or linear with tf_frac_bits > 0).
   dmvr::TransferTable float_table(const TfCase& c) const {
-    return dmvr::TransferTable(dmvr::TransferFunction(c.points, c.max_stored), D(), c.sd, c.step,
+    return dmvr::TransferTable(dmvr::TransferFunction(c.points, c.max_stored), D(), c.range, c.step,
                                c.mip);
   }
   // Bound of a classified channel (bits = C or A) against the float lookup, in real units.
@@ -467,7 +472,7 @@ class Classify : public ConfigTest {
     for (int i = 0; i < 400; ++i) {
       const int64_t d = random_density(r);
       const TfEntry e = dmvr::classify(d, d, rg);
-      const dmvr::Rgba ref = t.lookup(std::ldexp(double(d), c.sd - W()), f.tf_frac_bits > 0);
+      const dmvr::Rgba ref = t.lookup(std::ldexp(double(d), -W()), f.tf_frac_bits > 0);
       const int64_t got[4] = {e.r, e.g, e.b, e.a};
       for (int k = 0; k < 4; ++k) {
         const int bits = k < 3 ? C() : A();
@@ -481,7 +486,7 @@ class Classify : public ConfigTest {
     for (int i = 0; i < 100; ++i) {
       const int64_t j = i == 0 ? 0 : i == 1 ? density_max() : r.range(0, density_max());
       const TfEntry e = dmvr::classify(j * pow2(W()), j * pow2(W()), rg);
-      const dmvr::Rgba ref = dmvr::TransferFunction(c.points, c.max_stored)(std::ldexp(double(j), c.sd));
+      const dmvr::Rgba ref = dmvr::TransferFunction(c.points, c.max_stored)(stored(c, double(j)));
       const double ref_a = c.mip ? ref[3] : dmvr::correct_opacity(ref[3], c.step);
       const int64_t got[4] = {e.r, e.g, e.b, e.a};
       for (int k = 0; k < 4; ++k) {
@@ -532,7 +537,7 @@ TEST_P(Classify, IndexAndTableLookupFollowTheSpecification) {
   }
 }
 
-TEST_P(Classify, AgainstFloatTransferFunction) {
+TEST_P(Classify, AgainstFloatTableLookup) {
   Rand r(test_seed());
   Worst wc, wa;
   for (int t = 0; t < 60; ++t) {
@@ -555,17 +560,17 @@ TEST_P(Classify, HostTableMatchesTheSpecification) {
     dmvr::Volume vol;
     vol.dims = {2, 2, 2};
     vol.bits = c.max_stored > 255.0 ? 16 : 8;
-    // vmax with bitlen(vmax) = D + s_d gives density shift s_d (for D + s_d <= stored bits).
-    const int len = std::min(D() + c.sd, vol.bits);
-    if (len < D() + c.sd) c.sd = std::max(0, len - D());
-    vol.voxels = {0, 1, 2, 3, 4, 5, 6, static_cast<uint16_t>(pow2(len) - 1)};
+    // The largest voxel R_v gives density range R_v.
+    vol.voxels.resize(8);
+    for (int i = 0; i < 8; ++i) vol.voxels[std::size_t(i)] = uint16_t(std::min<int64_t>(i, c.range));
+    vol.voxels[7] = static_cast<uint16_t>(c.range);
     dmvr::Scene scene;
     scene.transfer_function = c.points;
     scene.step = c.step;
     scene.mode = c.mip ? dmvr::RenderMode::mip : dmvr::RenderMode::composite;
     const FrameRegisters rg = dmvr::make_frame_registers(scene, vol, f);
     ASSERT_EQ(rg.tf.size(), std::size_t(pow2(D())));
-    ASSERT_EQ(c.sd, std::max(0, len - D()));
+    ASSERT_EQ(dmvr::density_range(vol), c.range);
     const std::vector<TfEntry> want = table(c);
     for (std::size_t j = 0; j < want.size(); ++j) ASSERT_EQ(rg.tf[j], want[j]) << "entry " << j;
     check_against_float(c, rg, r, wc, wa);
@@ -1093,7 +1098,7 @@ TEST_P(Mip, PixelAgainstFloat) {
     for (int i = 0; i < 400; ++i) {
       const int64_t d = random_density(r);
       const std::array<uint8_t, 3> px = dmvr::mip_pixel(d, rg);
-      const dmvr::Rgba ref = table.lookup(std::ldexp(double(d), c.sd - W()), f.tf_frac_bits > 0);
+      const dmvr::Rgba ref = table.lookup(std::ldexp(double(d), -W()), f.tf_frac_bits > 0);
       for (int k = 0; k < 3; ++k) {
         const double ec = bound(table, k, C());
         const double bp = 255.0 * (ec + ea + ec * ea) + 1.0;

@@ -194,8 +194,6 @@ TEST(FloatRenderer, AllZeroAllMaximumOpaqueAndTransparent) {
   Scene s = parallel_scene(0, 0, 4, 4);
   s.transfer_function = {{0, {0, 0, 0, 0}}, {65535, {1, 1, 1, 1}}};
   s.early_ray_termination = 0.95;
-  // The function itself: the table's last entry sits at 255·2^8, below 65535 (§8.5).
-  s.exact.transfer_function = true;
   // The box covers the central 2x2 pixels of the 4x4 image (half-height r = 6.06).
   const FloatRenderer r(s, fz);
   uint64_t lattice = 0;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "dmvr/scene.h"
@@ -25,19 +26,21 @@ class TransferFunction {
 double correct_opacity(double alpha, double step);
 
 // The classification table the host loads (docs/interfaces.md §8.5), in double precision:
-// 2^index_bits entries, entry j the function at stored density j·2^shift with its opacity
-// corrected for `step` (none for MIP). Both models read it: the fixed host rounds the entries,
-// the float model looks them up as the hardware does.
+// 2^index_bits entries, entry j the function at stored density j·range/(2^index_bits - 1) with
+// its opacity corrected for `step` (none for MIP). Both models read it: the fixed host rounds
+// the entries, the float model looks them up as the hardware does.
 class TransferTable {
  public:
-  TransferTable(const TransferFunction& tf, int index_bits, int shift, double step, bool mip);
-  // At a stored density: the nearest entry, or (interpolate) linear between the two around it.
-  Rgba lookup(double density, bool interpolate) const;
+  TransferTable(const TransferFunction& tf, int index_bits, int64_t range, double step, bool mip);
+  // The table position (in entries) of a stored density.
+  double position(double density) const { return density * entries_per_stored_; }
+  // At a table position: the nearest entry, or (interpolate) linear between the two around it.
+  Rgba lookup(double position, bool interpolate) const;
   const std::vector<Rgba>& entries() const { return entries_; }
 
  private:
   std::vector<Rgba> entries_;
-  int shift_;
+  double entries_per_stored_;
 };
 
 // Interval classification (docs/interfaces.md §8.5): the first interval that the densities

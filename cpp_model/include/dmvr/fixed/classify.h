@@ -1,6 +1,6 @@
 // Post-classification (docs/interfaces.md §8.5). Table mode: the interpolated density u(D).W
 // indexes the host-loaded table TF[2^D], TF[j] the scene's transfer function at stored density
-// j·2^s_d (colour u(C+1).C, opacity u(A+1).A, step-corrected for compositing); with
+// j·R_v/(2^D - 1) (colour u(C+1).C, opacity u(A+1).A, step-corrected for compositing); with
 // tf_frac_bits = 0 the nearest entry, otherwise linear between two entries. Interval mode: the
 // first of the INTERVAL registers that the densities between the ray's previous sample and this
 // one touch. Then the opacity may be modulated by the gradient magnitude. Integers only.

@@ -15,16 +15,17 @@
 
 namespace dmvr {
 
-// How stored values map into the voxel word: density field = stored >> density_shift (rounded),
-// gradient field = gradient · 2^gradient_exponent (rounded, saturated).
+// How stored values map into the voxel word (§8.4): density field = stored·(2^D - 1)/density_range
+// (rounded half up), gradient field = gradient · 2^gradient_exponent (rounded, saturated).
 struct VoxelMapping {
-  int density_shift = 0;
+  int64_t density_range = 255;
   int gradient_exponent = 0;
 };
 
-// s_d of §8.4: max(0, bitlen(largest stored value) - density_bits). The float model's table
-// uses it too, so both models classify at the same densities.
-int density_shift(const Volume& volume, const Formats& f);
+// R_v of §8.4: 2^bitlen(largest stored value) - 1 (at least 1), the stored value that maps to
+// the last table entry. The float model's table uses it too, so both models classify at the same
+// densities.
+int64_t density_range(const Volume& volume);
 
 VoxelMapping voxel_mapping(const Volume& volume, const std::vector<glm::dvec3>& gradients,
                            const Formats& f);
