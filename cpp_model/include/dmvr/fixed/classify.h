@@ -1,4 +1,4 @@
-// Post-classification (docs/interfaces.md §8.5). Table mode: the interpolated density u(D).W
+// Post-classification (docs/interfaces.md §8.5). Table mode: the interpolated density u(D+W).W
 // indexes the host-loaded table TF[2^D], TF[j] the scene's transfer function at stored density
 // j·R_v/(2^D - 1) (colour u(C+1).C, opacity u(A+1).A, step-corrected for compositing); with
 // tf_frac_bits = 0 the nearest entry, otherwise linear between two entries. Interval mode: the
@@ -12,10 +12,10 @@
 
 namespace dmvr {
 
-// Table index of an interpolated density (u(D).W): the nearest entry, saturated.
+// Table index of an interpolated density (u(D+W).W): the nearest entry, saturated.
 int64_t classify_index(int64_t density, const Formats& f);
 
-// density and previous u(D).W; previous = density for a ray's first sample and for MIP.
+// density and previous u(D+W).W; previous = density for a ray's first sample and for MIP.
 // Table mode ignores previous. Nearest entry: TF[classify_index(density)]. Interpolated (T =
 // tf_frac_bits > 0): j = density >> W, f = (density mod 2^W) >> (W - T), each field
 // TF[j] + asr_rnd((TF[j+1] - TF[j])·f, T), TF[j] alone at j = 2^D - 1. Interval mode: the first

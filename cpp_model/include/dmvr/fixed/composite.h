@@ -25,7 +25,7 @@ bool composite(Accumulator& acc, const ShadedSample& sample, const FrameRegister
 // Pixel channel asr_rnd(Col_i·255, Q).
 std::array<uint8_t, 3> composite_pixel(const Accumulator& acc, const Formats& f);
 
-// MIP: the largest interpolated density of the ray (u(D).W; -1 when the ray had no sample,
+// MIP: the largest interpolated density of the ray (u(D+W).W; -1 when the ray had no sample,
 // giving black) is classified (§8.5, the table holding uncorrected opacity) and each pixel
 // channel is asr_rnd(c_i·a·255, C + A).
 std::array<uint8_t, 3> mip_pixel(int64_t largest_density, const FrameRegisters& regs);

@@ -11,7 +11,7 @@
 
 namespace dmvr {
 
-// density u(D).W in [0, (2^D - 1)·2^W]; gradient s(G).W (field units, W fraction bits).
+// density u(D+W).W in [0, (2^D - 1)·2^W]; gradient s(G+W).W (field units, W fraction bits).
 struct InterpolatedSample {
   int64_t density = 0;
   int64_t gradient[3] = {0, 0, 0};

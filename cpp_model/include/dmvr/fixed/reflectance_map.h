@@ -11,7 +11,7 @@
 
 namespace dmvr {
 
-// The factors at gradient g (s(G).W, g != 0): a = the axis of the largest |g_a| (ties to the
+// The factors at gradient g (s(G+W).W, g != 0): a = the axis of the largest |g_a| (ties to the
 // lower), face 2a + (g_a > 0), (y, k) = rsqrt(g_a²); face coordinates u = asr_rnd(-g_b·y,
 // R + k - NF), v likewise with g_c (b, c = a+1, a+2 mod 3); x = clamp((u + 2^NF)·2^(M-1), 0,
 // 2^(M+NF)), i = min(x >> NF, 2^M - 1), fx = x - i·2^NF (y, j, fy from v); each factor

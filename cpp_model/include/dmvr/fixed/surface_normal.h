@@ -16,7 +16,7 @@ struct SurfaceNormal {
   bool operator==(const SurfaceNormal&) const = default;
 };
 
-// gradient: s(G).W from interpolation. g2 = 0 gives n = 0 and magnitude 0; otherwise, with
+// gradient: s(G+W).W from interpolation. g2 = 0 gives n = 0 and magnitude 0; otherwise, with
 // (y, k) = rsqrt(g2), n_i = -asr_rnd(g_i·y, R + k - NF) and magnitude = asr_rnd(-Σ g_i·n_i, NF).
 SurfaceNormal surface_normal(const int64_t gradient[3], const FrameRegisters& regs);
 

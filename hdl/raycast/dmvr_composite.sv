@@ -1,0 +1,253 @@
+// dmvr_composite: front-to-back compositing with early ray termination, one ray in flight.
+//   Latency   : 3 cycles from a ray's ending sample in -> its pixel out; one sample per cycle
+//   Interfaces: in_* shaded samples (valid/ready), pixel_* one pixel per ray (valid/ready),
+//               stop_o ERT pulse (no ready), discarded_o counter, ert_i frame register
+//   Model     : cpp_model/include/dmvr/fixed/composite.h  dmvr::composite(),
+//               dmvr::composite_pixel()  (bit-exact, used as cpp_model/src/fixed/pipeline.cpp)
+//   Test      : tests/unit/raycast/test_dmvr_composite.cpp
+// Purpose: docs/interfaces.md §8.7 and the `shaded`, `pixel` and `stop` streams of §8.8.
+//   in_data_i, LSB first: colour[3 x (C+1)] (r, g, b; each u(C+1).C <= 2^C), alpha[A+1]
+//   (u(A+1).A <= 2^A), last (the ray's last lattice sample), empty (a ray without samples:
+//   one beat, the whole ray; its other fields are ignored). ert_i is ERT u(Q+1).Q, held
+//   constant during a frame.
+//   pixel_data_o, LSB first: rgb[3 x 8] (r, g, b: asr_rnd(Col_i * 255, Q)), terminated (ERT
+//   stopped the ray before its last sample). One beat per ray: after its last sample, its
+//   empty beat, or the sample that reached ERT.
+//   Per sample: wgt = asr_rnd((2^Q - Acc) * a, A); Col_i = min(2^Q, Col_i + asr_rnd(wgt * c_i,
+//   C)); Acc = min(2^Q, Acc + wgt). A sample with a != 0 whose Acc reaches ERT ends the ray
+//   (a transparent sample changes nothing, so it cannot: pipeline.cpp does not composite it).
+//   If that was not the ray's last sample (a terminated ray), stop_o is high for the one cycle
+//   after it is taken (a pulse: the ray caster always takes it), and the ray's further samples
+//   up to and including its `last` beat are taken and dropped; discarded_o counts them
+//   (wrapping, reset to 0). A ray whose last sample reaches ERT ends normally, without stop.
+// Structure: stage 0 (at the input) closes the Acc recurrence in one cycle, a multiplier
+// (Q+1) x (A+1) in the loop; stage 1 forms the colour terms wgt * c_i and accumulates Col; stage
+// 2 scales the final Col to 8 bits into the output skid buffer. The pipeline advances whenever
+// the skid buffer can take a beat, so in_ready_o is that buffer's registered ready.
+`default_nettype none
+
+module dmvr_composite #(
+  parameter  int unsigned CountBits = 32,  // discarded_o
+  localparam int unsigned C         = dmvr_fixed_pkg::COLOR_BITS,
+  localparam int unsigned A         = dmvr_fixed_pkg::ALPHA_BITS,
+  localparam int unsigned Q         = dmvr_fixed_pkg::ACCUM_BITS,
+  localparam int unsigned InWidth   = 3 * (C + 1) + (A + 1) + 2,
+  localparam int unsigned PixWidth  = 3 * 8 + 1
+) (
+  input  logic                 clk_i,
+  input  logic                 rst_i,
+
+  input  logic [Q:0]           ert_i,
+
+  input  logic                 in_valid_i,
+  output logic                 in_ready_o,
+  input  logic [InWidth-1:0]   in_data_i,
+
+  output logic                 pixel_valid_o,
+  input  logic                 pixel_ready_i,
+  output logic [PixWidth-1:0]  pixel_data_o,
+
+  output logic                 stop_o,
+  output logic [CountBits-1:0] discarded_o
+);
+
+  if (CountBits < 1 || CountBits > 64) begin : g_bad_count_bits
+    $error("dmvr_composite: CountBits must be 1..64");
+  end
+  if (Q < A || Q < C || A < 1 || C < 1) begin : g_bad_formats
+    $error("dmvr_composite: needs 1 <= ALPHA_BITS, COLOR_BITS <= ACCUM_BITS");
+  end
+
+  // Field positions of in_data_i.
+  localparam int unsigned AlphaLsb = 3 * (C + 1);
+  localparam int unsigned LastBit  = AlphaLsb + A + 1;
+  localparam int unsigned EmptyBit = LastBit + 1;
+  // Products and their rounding constants (asr_rnd: add 2^(sh-1), shift right by sh).
+  localparam int unsigned WgtProdW = (Q + 1) + (A + 1);  // (2^Q - Acc) * a
+  localparam int unsigned ColProdW = (Q + 1) + (C + 1);  // wgt * c_i
+  localparam int unsigned PixProdW = (Q + 1) + 8;        // Col_i * 255
+  localparam logic [WgtProdW-1:0] RndA = WgtProdW'(1) << (A - 1);
+  localparam logic [ColProdW-1:0] RndC = ColProdW'(1) << (C - 1);
+  localparam logic [PixProdW-1:0] RndQ = PixProdW'(1) << (Q - 1);
+  localparam logic [Q:0]   One = (Q + 1)'(1) << Q;          // 1.0 in u(Q+1).Q
+  localparam logic [Q+1:0] OneWide = (Q + 2)'(1) << Q;
+
+  // ---- stage 0: the Acc recurrence, termination, dropping ----
+  logic [Q:0]     acc_q, acc_d;             // opacity accumulator of the ray in flight
+  logic           drop_q, drop_d;           // the ray terminated; drop up to its last beat
+  logic           stop_q;
+  logic [CountBits-1:0] discarded_q;
+  logic           adv;                      // the pipeline moves at this edge
+  logic           in_fire;
+  logic [A:0]     in_alpha;
+  logic           in_last, in_empty;
+  logic [Q:0]     trans;                    // 2^Q - Acc, the remaining transparency
+  logic [Q:0]     wgt;
+  logic [Q+1:0]   acc_sum;
+  logic [Q:0]     acc_new;
+  logic           reach;                    // this sample ends the ray by ERT
+  logic           ends;                     // this beat ends the ray
+
+  // Stage 1 registers: one composited sample on its way to the colour accumulators.
+  logic           s1_valid_q, s1_valid_d;
+  logic [Q:0]     s1_wgt_q;
+  logic [3*(C+1)-1:0] s1_colour_q;
+  logic           s1_end_q, s1_term_q;
+
+  assign in_alpha = in_data_i[AlphaLsb +: A + 1];
+  assign in_last  = in_data_i[LastBit];
+  assign in_empty = in_data_i[EmptyBit];
+  assign in_ready_o = adv;
+  assign in_fire  = in_valid_i & in_ready_o;
+
+  always_comb begin
+    trans   = One - acc_q;
+    wgt     = (Q + 1)'((WgtProdW'(trans) * WgtProdW'(in_alpha) + RndA) >> A);
+    acc_sum = (Q + 2)'(acc_q) + (Q + 2)'(wgt);
+    acc_new = (acc_sum > OneWide) ? One : acc_sum[Q:0];
+    reach   = ~in_empty & (in_alpha != '0) & (acc_new >= ert_i);
+    ends    = in_empty | in_last | reach;
+  end
+
+  always_comb begin
+    acc_d      = acc_q;
+    drop_d     = drop_q;
+    s1_valid_d = 1'b0;
+    if (in_fire) begin
+      if (drop_q) begin
+        drop_d = ~in_last;
+      end else begin
+        s1_valid_d = 1'b1;
+        acc_d      = ends ? '0 : acc_new;
+        drop_d     = reach & ~in_last;
+      end
+    end
+  end
+
+  // Control state and the accumulators (a ray starts from Acc = 0) are reset.
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      acc_q       <= '0;
+      drop_q      <= 1'b0;
+      stop_q      <= 1'b0;
+      discarded_q <= '0;
+      s1_valid_q  <= 1'b0;
+    end else begin
+      acc_q  <= acc_d;
+      drop_q <= drop_d;
+      stop_q <= in_fire & ~drop_q & reach & ~in_last;
+      if (in_fire && drop_q) begin
+        discarded_q <= discarded_q + CountBits'(1);
+      end
+      if (adv) begin
+        s1_valid_q <= s1_valid_d;
+      end
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (adv && s1_valid_d) begin
+      s1_wgt_q    <= in_empty ? '0 : wgt;
+      s1_colour_q <= in_data_i[0 +: 3 * (C + 1)];
+      s1_end_q    <= ends;
+      s1_term_q   <= reach & ~in_last;
+    end
+  end
+
+  // ---- stage 1: colour terms and the Col accumulators ----
+  logic [3*(Q+1)-1:0] col_q, col_d, col_new;
+  logic               s2_valid_q, s2_valid_d;
+  logic [3*(Q+1)-1:0] s2_col_q;
+  logic               s2_term_q;
+
+  for (genvar i = 0; i < 3; i++) begin : g_col
+    logic [C:0]   c;
+    logic [Q:0]   term;
+    logic [Q+1:0] sum;
+    assign c    = s1_colour_q[i * (C + 1) +: C + 1];
+    assign term = (Q + 1)'((ColProdW'(s1_wgt_q) * ColProdW'(c) + RndC) >> C);
+    assign sum  = (Q + 2)'(col_q[i * (Q + 1) +: Q + 1]) + (Q + 2)'(term);
+    assign col_new[i * (Q + 1) +: Q + 1] = (sum > OneWide) ? One : sum[Q:0];
+  end
+
+  always_comb begin
+    col_d      = col_q;
+    s2_valid_d = 1'b0;
+    if (s1_valid_q) begin
+      col_d      = s1_end_q ? '0 : col_new;
+      s2_valid_d = s1_end_q;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      col_q      <= '0;
+      s2_valid_q <= 1'b0;
+    end else if (adv) begin
+      col_q      <= col_d;
+      s2_valid_q <= s2_valid_d;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (adv && s2_valid_d) begin
+      s2_col_q  <= col_new;
+      s2_term_q <= s1_term_q;
+    end
+  end
+
+  // ---- stage 2: pixel channels asr_rnd(Col_i * 255, Q) into the output skid buffer ----
+  logic [PixWidth-1:0] pix;
+
+  for (genvar i = 0; i < 3; i++) begin : g_pix
+    logic [PixProdW-1:0] col;
+    assign col = PixProdW'(s2_col_q[i * (Q + 1) +: Q + 1]);
+    // Col * 255 as (Col << 8) - Col: no multiplier for the constant.
+    assign pix[i * 8 +: 8] = 8'((((col << 8) - col) + RndQ) >> Q);
+  end
+  assign pix[PixWidth-1] = s2_term_q;
+
+  dmvr_skid_buffer #(
+    .Width(PixWidth)
+  ) u_pixel (
+    .clk_i      (clk_i),
+    .rst_i      (rst_i),
+    .in_valid_i (s2_valid_q),
+    .in_ready_o (adv),
+    .in_data_i  (pix),
+    .out_valid_o(pixel_valid_o),
+    .out_ready_i(pixel_ready_i),
+    .out_data_o (pixel_data_o)
+  );
+
+  assign stop_o      = stop_q;
+  assign discarded_o = discarded_q;
+
+`ifndef SYNTHESIS
+  InHold: assert property (@(posedge clk_i) disable iff (rst_i)
+            in_valid_i && !in_ready_o |=> in_valid_i && $stable(in_data_i));
+  OutHold: assert property (@(posedge clk_i) disable iff (rst_i)
+             pixel_valid_o && !pixel_ready_i |=> pixel_valid_o && $stable(pixel_data_o));
+  // Unit values in range: colour <= 2^C, alpha <= 2^A (then Col <= Acc <= 2^Q, §8.7).
+  InRange: assert property (@(posedge clk_i) disable iff (rst_i)
+             in_valid_i && !in_data_i[EmptyBit] |->
+             in_alpha <= (A + 1)'(1) << A &&
+             in_data_i[0 * (C + 1) +: C + 1] <= (C + 1)'(1) << C &&
+             in_data_i[1 * (C + 1) +: C + 1] <= (C + 1)'(1) << C &&
+             in_data_i[2 * (C + 1) +: C + 1] <= (C + 1)'(1) << C);
+  // The guards of §8.7 never engage on such input.
+  AccGuard: assert property (@(posedge clk_i) disable iff (rst_i)
+              in_fire && !drop_q && !in_empty |-> acc_sum <= OneWide);
+  // An empty beat is a whole ray: it never arrives inside one.
+  logic in_ray_q;
+  always_ff @(posedge clk_i) begin
+    if (rst_i) in_ray_q <= 1'b0;
+    else if (in_fire) in_ray_q <= ~in_empty & ~in_last;
+  end
+  EmptyAlone: assert property (@(posedge clk_i) disable iff (rst_i)
+                in_fire && in_empty |-> !in_ray_q);
+`endif
+
+endmodule
+
+`default_nettype wire
