@@ -176,12 +176,12 @@ FrameRegisters make_frame_registers(const Scene& scene, const Volume& volume,
     r.gmod_lo = std::min<int64_t>(beyond_all, std::llround(std::ldexp(gm.low, units)));
     constexpr int64_t kGainLimit = int64_t{1} << 20;
     constexpr int kMaxShift = 40;
+    auto gain = [&](int shift) -> int64_t {
+      return std::llround(std::ldexp(1.0, f.normal_frac + shift) / range);
+    };
     r.gmod_shift = kMaxShift;  // the largest shift whose gain fits 20 bits
-    while (r.gmod_shift > 0 &&
-           std::llround(std::ldexp(1.0, f.normal_frac + r.gmod_shift) / range) >= kGainLimit)
-      --r.gmod_shift;
-    r.gmod_gain = std::min<int64_t>(kGainLimit - 1,
-                           std::llround(std::ldexp(1.0, f.normal_frac + r.gmod_shift) / range));
+    while (r.gmod_shift > 0 && gain(r.gmod_shift) >= kGainLimit) --r.gmod_shift;
+    r.gmod_gain = std::min(kGainLimit - 1, gain(r.gmod_shift));
   }
 
   for (double s : specular_table(scene.shading.shininess, f.spec_index_bits))

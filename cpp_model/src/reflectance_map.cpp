@@ -47,14 +47,15 @@ ReflectanceMap::Factors ReflectanceMap::lookup(glm::dvec3 gradient) const {
   };
   int i, j;
   const double fu = cell(n[b], i), fv = cell(n[c], j);
-  auto at = [&](int di, int dj) { return entries_[std::size_t((face * size + j + dj) * size + i + di)]; };
-  Factors out;
+  auto at = [&](int di, int dj) {
+    return entries_[std::size_t((face * size + j + dj) * size + i + di)];
+  };
   const Factors e00 = at(0, 0), e10 = at(1, 0), e01 = at(0, 1), e11 = at(1, 1);
-  out.diffuse = (1 - fv) * ((1 - fu) * e00.diffuse + fu * e10.diffuse) +
-                fv * ((1 - fu) * e01.diffuse + fu * e11.diffuse);
-  out.specular = (1 - fv) * ((1 - fu) * e00.specular + fu * e10.specular) +
-                 fv * ((1 - fu) * e01.specular + fu * e11.specular);
-  return out;
+  auto blend = [&](double Factors::*field) {
+    return (1 - fv) * ((1 - fu) * e00.*field + fu * e10.*field) +
+           fv * ((1 - fu) * e01.*field + fu * e11.*field);
+  };
+  return {blend(&Factors::diffuse), blend(&Factors::specular)};
 }
 
 }  // namespace dmvr

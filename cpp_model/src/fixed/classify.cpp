@@ -1,5 +1,7 @@
 #include "dmvr/fixed/classify.h"
 
+#include <algorithm>
+
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
@@ -42,10 +44,9 @@ TfEntry classify(int64_t density, int64_t previous, const FrameRegisters& regs) 
 int64_t modulate_opacity(int64_t alpha, int64_t magnitude, const FrameRegisters& regs) {
   if (!regs.gmod) return alpha;
   const unsigned NF = static_cast<unsigned>(regs.formats.normal_frac);
-  int64_t m = asr_rnd((magnitude - regs.gmod_lo) * regs.gmod_gain,
-                      static_cast<unsigned>(regs.gmod_shift));
-  if (m < 0) m = 0;
-  if (m > (int64_t{1} << NF)) m = int64_t{1} << NF;
+  const int64_t m = std::clamp<int64_t>(
+      asr_rnd((magnitude - regs.gmod_lo) * regs.gmod_gain, static_cast<unsigned>(regs.gmod_shift)),
+      0, int64_t{1} << NF);
   return asr_rnd(alpha * m, NF);
 }
 

@@ -1,22 +1,18 @@
 #include "dmvr/fixed/composite.h"
 
+#include <algorithm>
+
 #include "dmvr/fixed/classify.h"
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
-namespace {
-
-int64_t min_of(int64_t a, int64_t b) { return a < b ? a : b; }
-
-}  // namespace
-
 bool composite(Accumulator& acc, const ShadedSample& sample, const FrameRegisters& regs) {
   const Formats& f = regs.formats;
   const int64_t one = int64_t{1} << f.accum_bits;
   const int64_t wgt = asr_rnd((one - acc.opacity) * sample.alpha, f.alpha_bits);
   for (int i = 0; i < 3; ++i)
-    acc.colour[i] = min_of(one, acc.colour[i] + asr_rnd(wgt * sample.colour.c[i], f.color_bits));
-  acc.opacity = min_of(one, acc.opacity + wgt);
+    acc.colour[i] = std::min(one, acc.colour[i] + asr_rnd(wgt * sample.colour.c[i], f.color_bits));
+  acc.opacity = std::min(one, acc.opacity + wgt);
   return acc.opacity >= regs.ert;
 }
 

@@ -1,12 +1,12 @@
 #include "dmvr/fixed/illuminate.h"
 
+#include <algorithm>
+
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
 namespace {
 
-int64_t max0(int64_t x) { return x > 0 ? x : 0; }
-int64_t min_of(int64_t a, int64_t b) { return a < b ? a : b; }
 
 // asr_rnd(x, sh) for sh >= 0, an exact multiplication by 2^-sh for sh < 0.
 int64_t shift_rnd(int64_t x, int sh) {
@@ -29,8 +29,8 @@ Colour illuminate(const TfEntry& tf, const SurfaceNormal& normal, const FrameReg
     dot_h += normal.n[a] * regs.half[a];
   }
   const int64_t one = int64_t{1} << NF;
-  const int64_t ndl = max0(asr_rnd(dot_l, NF));
-  const int64_t ndh = min_of(one, max0(asr_rnd(dot_h, NF)));
+  const int64_t ndl = std::max<int64_t>(0, asr_rnd(dot_l, NF));
+  const int64_t ndh = std::clamp<int64_t>(asr_rnd(dot_h, NF), 0, one);
 
   // Specular power: the table at i, linear towards i + 1 by the NF - P bits below the index.
   const int64_t i = ndh >> (NF - P);
@@ -49,7 +49,7 @@ Colour light_colour(const Colour& c, int64_t diffuse, int64_t specular, const Fo
   const int64_t specular_c = shift_rnd(specular, 2 * NF - C);  // u.C
   Colour out;
   for (int i = 0; i < 3; ++i)
-    out.c[i] = min_of(int64_t{1} << C, asr_rnd(c.c[i] * diffuse, NF) + specular_c);
+    out.c[i] = std::min(int64_t{1} << C, asr_rnd(c.c[i] * diffuse, NF) + specular_c);
   return out;
 }
 

@@ -1,23 +1,23 @@
 #include "dmvr/fixed/reflectance_map.h"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "dmvr/fixed/rsqrt.h"
 #include "dmvr/fixed_ops.h"
 
 namespace dmvr {
 namespace {
 
-int64_t abs_of(int64_t x) { return x < 0 ? -x : x; }
-
 // Cell index and fraction (u.NF) of a face coordinate u (s.NF, about [-1, 1]).
 struct Cell {
   int64_t index, frac;
 };
 Cell cell(int64_t u, int NF, int M) {
-  int64_t x = (u + (int64_t{1} << NF)) * (int64_t{1} << (M - 1));
-  const int64_t top = int64_t{1} << (M + NF);
-  x = x < 0 ? 0 : x > top ? top : x;
-  int64_t i = x >> NF;
-  if (i > (int64_t{1} << M) - 1) i = (int64_t{1} << M) - 1;
+  const int64_t x =
+      std::clamp<int64_t>((u + (int64_t{1} << NF)) * (int64_t{1} << (M - 1)), 0,
+                          int64_t{1} << (M + NF));
+  const int64_t i = std::min(x >> NF, (int64_t{1} << M) - 1);
   return {i, x - (i << NF)};
 }
 
@@ -28,7 +28,7 @@ MapFactors reflectance_factors(const int64_t gradient[3], const FrameRegisters& 
   const int NF = f.normal_frac, M = f.refl_face_bits;
   int a = 0;
   for (int k = 1; k < 3; ++k)
-    if (abs_of(gradient[k]) > abs_of(gradient[a])) a = k;
+    if (std::abs(gradient[k]) > std::abs(gradient[a])) a = k;
   const int b = a == 2 ? 0 : a + 1, c = b == 2 ? 0 : b + 1;  // the next two axes, cyclically
   const int64_t major = gradient[a];
   const RsqrtResult r = rsqrt(static_cast<uint64_t>(major * major), f, regs.rsqrt_seed);
