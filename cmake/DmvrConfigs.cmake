@@ -11,7 +11,11 @@
 include_guard(GLOBAL)
 
 set(DMVR_FIXED_PKG ${CMAKE_SOURCE_DIR}/hdl/pkg/dmvr_fixed_pkg.sv)
-file(GLOB DMVR_CONFIG_FILES ${CMAKE_SOURCE_DIR}/hdl/configs/*.json)
+# Where the configurations are, for the build and for the C++ loader (dmvr::config_file); the
+# random-configuration soak (scripts/rtl-soak) points it at a copy with its own added.
+set(DMVR_CONFIG_DIR ${CMAKE_SOURCE_DIR}/hdl/configs CACHE PATH
+  "directory of the fixed-point configurations NAME.json")
+file(GLOB DMVR_CONFIG_FILES ${DMVR_CONFIG_DIR}/*.json)
 set(DMVR_CONFIGS)
 foreach(f IN LISTS DMVR_CONFIG_FILES)
   get_filename_component(n ${f} NAME_WE)
@@ -24,7 +28,7 @@ function(dmvr_config_package name out_var)
     set(${out_var} ${DMVR_FIXED_PKG} PARENT_SCOPE)
     return()
   endif()
-  set(json_file ${CMAKE_SOURCE_DIR}/hdl/configs/${name}.json)
+  set(json_file ${DMVR_CONFIG_DIR}/${name}.json)
   if(NOT EXISTS ${json_file})
     message(FATAL_ERROR "configuration ${name}: ${json_file} does not exist")
   endif()
@@ -51,7 +55,7 @@ function(dmvr_config_package name out_var)
   endforeach()
   set(dir ${CMAKE_BINARY_DIR}/hdl_configs/${name})
   file(WRITE ${dir}/dmvr_fixed_pkg.sv.new
-    "// Generated from hdl/configs/${name}.json by cmake/DmvrConfigs.cmake: do not edit.\n${text}")
+    "// Generated from ${json_file} by cmake/DmvrConfigs.cmake: do not edit.\n${text}")
   file(COPY_FILE ${dir}/dmvr_fixed_pkg.sv.new ${dir}/dmvr_fixed_pkg.sv ONLY_IF_DIFFERENT)
   set(${out_var} ${dir}/dmvr_fixed_pkg.sv PARENT_SCOPE)
 endfunction()

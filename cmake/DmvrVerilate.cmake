@@ -33,7 +33,8 @@
 #
 # dmvr_add_synth(<name>
 #     TOP <module> SOURCES <file>... [PARAMS <Name>=<value>...] [FAMILIES <family>...])
-#   ctest tests synth_<family>_<name> (label "synth"; default families xc7 and xcv): Yosys
+#   ctest tests synth_<family>_<name> (label "synth"; default families xc7 and xcv, or
+#   DMVR_SYNTH_FAMILIES where the calling directory sets it): Yosys
 #   read_verilog -sv, hierarchy -check, synth_xilinx -family <family>, check -assert, stat.
 #   Reports: <build>/fpga/reports/<name>.<family>.stat.txt and .stat.json.
 #
@@ -201,7 +202,9 @@ function(dmvr_add_synth name)
   if(NOT sy_TOP OR NOT sy_SOURCES)
     message(FATAL_ERROR "dmvr_add_synth(${name}): TOP and SOURCES are required")
   endif()
-  if(NOT sy_FAMILIES)
+  if(NOT sy_FAMILIES AND DEFINED DMVR_SYNTH_FAMILIES)
+    set(sy_FAMILIES ${DMVR_SYNTH_FAMILIES})
+  elseif(NOT sy_FAMILIES)
     set(sy_FAMILIES xc7 xcv)
   endif()
   set(dir ${CMAKE_BINARY_DIR}/fpga/reports)
@@ -214,4 +217,26 @@ function(dmvr_add_synth name)
       COMMAND ${DMVR_YOSYS} -q -l ${dir}/${name}.${family}.log -s ${script})
     set_tests_properties(synth_${family}_${name} PROPERTIES TIMEOUT 600 LABELS synth)
   endforeach()
+endfunction()
+
+# dmvr_add_wave_check(<name> SAVE <file.gtkw> COMMAND <command>...)
+#   ctest test waves_<name> (label "waves"): runs COMMAND with DMVR_TRACE set to a fresh FST file
+#   (unit tests trace through it; the dmvr program takes --trace <file> where COMMAND says
+#   @TRACE@), then sim/waves/check_gtkw.py: every signal SAVE shows must be in that trace.
+find_program(DMVR_FST2VCD fst2vcd)
+find_package(Python3 COMPONENTS Interpreter)
+function(dmvr_add_wave_check name)
+  cmake_parse_arguments(wc "" "SAVE" "COMMAND" ${ARGN})
+  if(NOT DMVR_FST2VCD OR NOT Python3_Interpreter_FOUND)
+    message(STATUS "waves_${name}: fst2vcd or python3 missing (scripts/install-deps), not added")
+    return()
+  endif()
+  set(trace ${CMAKE_CURRENT_BINARY_DIR}/waves_${name}.fst)
+  string(REPLACE "@TRACE@" "${trace}" command "${wc_COMMAND}")
+  add_test(NAME waves_${name}
+    COMMAND ${CMAKE_COMMAND} -E env DMVR_TRACE=${trace} ${CMAKE_COMMAND}
+            -DTRACE=${trace} -DSAVE=${CMAKE_SOURCE_DIR}/${wc_SAVE}
+            -DPYTHON=${Python3_EXECUTABLE} -DCHECK=${CMAKE_SOURCE_DIR}/sim/waves/check_gtkw.py
+            "-DCOMMAND=${command}" -P ${CMAKE_SOURCE_DIR}/sim/waves/wave_check.cmake)
+  set_tests_properties(waves_${name} PROPERTIES TIMEOUT 300 LABELS waves)
 endfunction()

@@ -8,5 +8,5 @@ set_source_files_properties(${DMVR_FIXED_DATAPATH_SOURCES} PROPERTIES
 add_library(dmvr_model STATIC ${DMVR_MODEL_SOURCES} ${DMVR_FIXED_DATAPATH_SOURCES})
 target_include_directories(dmvr_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dmvr_model PRIVATE -Wall -Wextra -Wpedantic)
-target_compile_definitions(dmvr_model PRIVATE DMVR_CONFIG_DIR="${CMAKE_SOURCE_DIR}/hdl/configs")
+target_compile_definitions(dmvr_model PRIVATE DMVR_CONFIG_DIR="${DMVR_CONFIG_DIR}")
 target_link_libraries(dmvr_model PUBLIC glm::glm nlohmann_json::nlohmann_json PkgConfig::OIIO)

@@ -18,3 +18,19 @@ dmvr_add_synth(dmvr_skid_buffer TOP dmvr_skid_buffer SOURCES hdl/common/dmvr_ski
 dmvr_add_synth(dmvr_fifo_sync TOP dmvr_fifo_sync SOURCES hdl/common/dmvr_fifo_sync.sv)
 dmvr_add_synth(dmvr_fifo_async TOP dmvr_fifo_async
   SOURCES hdl/common/dmvr_sync_2ff.sv hdl/common/dmvr_fifo_async.sv)
+
+# dmvr_rpu, the ray processing unit: lint in every configuration (the smallest, narrow, and the
+# largest, wide, among them; lint_hdl covers the default package), and synthesis for both
+# families at the default widths.
+set(rpu_hdl_abs)
+foreach(f IN LISTS DMVR_RPU_HDL)
+  list(APPEND rpu_hdl_abs ${CMAKE_SOURCE_DIR}/${f})
+endforeach()
+foreach(config IN LISTS DMVR_CONFIGS)
+  dmvr_config_package(${config} rpu_lint_pkg)
+  add_test(NAME lint_rpu_${config}
+    COMMAND ${DMVR_VERILATOR} --lint-only -Wall ${CMAKE_SOURCE_DIR}/hdl/lint/verilator.vlt
+            ${rpu_lint_pkg} ${rpu_hdl_abs} --top-module dmvr_rpu)
+  set_tests_properties(lint_rpu_${config} PROPERTIES TIMEOUT 300 LABELS lint)
+endforeach()
+dmvr_add_synth(dmvr_rpu TOP dmvr_rpu SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${DMVR_RPU_HDL})

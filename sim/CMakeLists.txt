@@ -1,2 +1,3 @@
 add_subdirectory(harness)
+add_subdirectory(rpu)
 add_subdirectory(app)

@@ -21,7 +21,7 @@ get_target_property(DMVR_MODEL_SOURCE_LIST dmvr_model SOURCES)
 add_library(dmvr_model_ubsan STATIC ${DMVR_MODEL_SOURCE_LIST})
 target_include_directories(dmvr_model_ubsan PUBLIC ${CMAKE_SOURCE_DIR}/cpp_model/include)
 target_compile_definitions(dmvr_model_ubsan PRIVATE
-  DMVR_CONFIG_DIR="${CMAKE_SOURCE_DIR}/hdl/configs")
+  DMVR_CONFIG_DIR="${DMVR_CONFIG_DIR}")
 target_link_libraries(dmvr_model_ubsan PUBLIC glm::glm nlohmann_json::nlohmann_json
   PkgConfig::OIIO)
 add_executable(dmvr_model_tests_ubsan ${DMVR_MODEL_TEST_SOURCES})

@@ -85,6 +85,11 @@ std::vector<std::string> config_names() {
 }
 
 std::filesystem::path config_file(const std::string& name) {
+  // A file name (NAME.json, with its directory) is taken as it is; it must exist.
+  if (name.ends_with(".json")) {
+    if (std::filesystem::is_regular_file(name)) return name;
+    throw Error("configuration file " + name + " does not exist");
+  }
   const std::filesystem::path dir = DMVR_CONFIG_DIR;
   const std::filesystem::path file = dir / (name + ".json");
   if (std::filesystem::exists(file)) return file;

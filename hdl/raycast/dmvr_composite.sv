@@ -1,15 +1,20 @@
-// dmvr_composite: front-to-back compositing with early ray termination, one ray in flight.
+// dmvr_composite: front-to-back compositing with early ray termination, and the MIP pixel.
 //   Latency   : 3 cycles from a ray's ending sample in -> its pixel out; one sample per cycle
 //   Interfaces: in_* shaded samples (valid/ready), pixel_* one pixel per ray (valid/ready),
-//               stop_o ERT pulse (no ready), discarded_o counter, ert_i frame register
+//               stop_o/stop_ray_o ERT pulse (no ready), discarded_o and samples_o counters,
+//               ert_i and mip_i frame registers
 //   Model     : cpp_model/include/dmvr/fixed/composite.h  dmvr::composite(),
-//               dmvr::composite_pixel()  (bit-exact, used as cpp_model/src/fixed/pipeline.cpp)
+//               dmvr::composite_pixel(), dmvr::mip_pixel()  (bit-exact, used as
+//               cpp_model/src/fixed/pipeline.cpp)
 //   Test      : tests/unit/raycast/test_dmvr_composite.cpp
 // Purpose: docs/interfaces.md §8.7 and the `shaded`, `pixel` and `stop` streams of §8.8.
 //   in_data_i, LSB first: colour[3 x (C+1)] (r, g, b; each u(C+1).C <= 2^C), alpha[A+1]
-//   (u(A+1).A <= 2^A), last (the ray's last lattice sample), empty (a ray without samples:
-//   one beat, the whole ray; its other fields are ignored). ert_i is ERT u(Q+1).Q, held
-//   constant during a frame.
+//   (u(A+1).A <= 2^A), then ctl[3 + RayBits] (§8.8: first, last, empty, ray; an empty beat
+//   is a whole ray without samples, its other fields are ignored). ert_i is ERT u(Q+1).Q and
+//   mip_i the MIP mode, both held constant during a frame.
+//   MIP (mip_i = 1): every beat is a whole ray (first = last = 1, the classified largest
+//   density, dmvr_mip) or its empty beat; pixel channel asr_rnd(c_i * a * 255, C + A), black
+//   for an empty ray, never terminated, no stop.
 //   pixel_data_o, LSB first: rgb[3 x 8] (r, g, b: asr_rnd(Col_i * 255, Q)), terminated (ERT
 //   stopped the ray before its last sample). One beat per ray: after its last sample, its
 //   empty beat, or the sample that reached ERT.
@@ -20,24 +25,30 @@
 //   after it is taken (a pulse: the ray caster always takes it), and the ray's further samples
 //   up to and including its `last` beat are taken and dropped; discarded_o counts them
 //   (wrapping, reset to 0). A ray whose last sample reaches ERT ends normally, without stop.
+//   stop_ray_o is the terminating sample's ray. samples_o counts the composited samples
+//   (non-empty beats not dropped; in MIP mode 0: dmvr_mip counts there), wrapping.
 // Structure: stage 0 (at the input) closes the Acc recurrence in one cycle, a multiplier
 // (Q+1) x (A+1) in the loop; stage 1 forms the colour terms wgt * c_i and accumulates Col; stage
-// 2 scales the final Col to 8 bits into the output skid buffer. The pipeline advances whenever
+// 2 scales the final Col to 8 bits into the output skid buffer. In MIP mode stage 1 forms
+// c_i * a instead and stage 2 scales that. The pipeline advances whenever
 // the skid buffer can take a beat, so in_ready_o is that buffer's registered ready.
 `default_nettype none
 
 module dmvr_composite #(
-  parameter  int unsigned CountBits = 32,  // discarded_o
+  parameter  int unsigned CountBits = 32,  // discarded_o, samples_o
+  parameter  int unsigned RayBits   = 8,
   localparam int unsigned C         = dmvr_fixed_pkg::COLOR_BITS,
   localparam int unsigned A         = dmvr_fixed_pkg::ALPHA_BITS,
   localparam int unsigned Q         = dmvr_fixed_pkg::ACCUM_BITS,
-  localparam int unsigned InWidth   = 3 * (C + 1) + (A + 1) + 2,
+  localparam int unsigned CtlWidth  = 3 + RayBits,
+  localparam int unsigned InWidth   = 3 * (C + 1) + (A + 1) + CtlWidth,
   localparam int unsigned PixWidth  = 3 * 8 + 1
 ) (
   input  logic                 clk_i,
   input  logic                 rst_i,
 
   input  logic [Q:0]           ert_i,
+  input  logic                 mip_i,
 
   input  logic                 in_valid_i,
   output logic                 in_ready_o,
@@ -48,11 +59,16 @@ module dmvr_composite #(
   output logic [PixWidth-1:0]  pixel_data_o,
 
   output logic                 stop_o,
-  output logic [CountBits-1:0] discarded_o
+  output logic [RayBits-1:0]   stop_ray_o,
+  output logic [CountBits-1:0] discarded_o,
+  output logic [CountBits-1:0] samples_o
 );
 
   if (CountBits < 1 || CountBits > 64) begin : g_bad_count_bits
     $error("dmvr_composite: CountBits must be 1..64");
+  end
+  if (RayBits < 1) begin : g_bad_ray_bits
+    $error("dmvr_composite: RayBits must be at least 1");
   end
   if (Q < A || Q < C || A < 1 || C < 1) begin : g_bad_formats
     $error("dmvr_composite: needs 1 <= ALPHA_BITS, COLOR_BITS <= ACCUM_BITS");
@@ -60,15 +76,20 @@ module dmvr_composite #(
 
   // Field positions of in_data_i.
   localparam int unsigned AlphaLsb = 3 * (C + 1);
-  localparam int unsigned LastBit  = AlphaLsb + A + 1;
-  localparam int unsigned EmptyBit = LastBit + 1;
+  localparam int unsigned CtlLsb   = AlphaLsb + A + 1;
+  localparam int unsigned LastBit  = CtlLsb + 1;
+  localparam int unsigned EmptyBit = CtlLsb + 2;
+  localparam int unsigned RayLsb   = CtlLsb + 3;
   // Products and their rounding constants (asr_rnd: add 2^(sh-1), shift right by sh).
   localparam int unsigned WgtProdW = (Q + 1) + (A + 1);  // (2^Q - Acc) * a
   localparam int unsigned ColProdW = (Q + 1) + (C + 1);  // wgt * c_i
   localparam int unsigned PixProdW = (Q + 1) + 8;        // Col_i * 255
+  localparam int unsigned MipProdW = (C + 1) + (A + 1);  // c_i * a (MIP)
+  localparam int unsigned MipPixW  = MipProdW + 8;       // c_i * a * 255
   localparam logic [WgtProdW-1:0] RndA = WgtProdW'(1) << (A - 1);
   localparam logic [ColProdW-1:0] RndC = ColProdW'(1) << (C - 1);
   localparam logic [PixProdW-1:0] RndQ = PixProdW'(1) << (Q - 1);
+  localparam logic [MipPixW-1:0]  RndCA = MipPixW'(1) << (C + A - 1);
   localparam logic [Q:0]   One = (Q + 1)'(1) << Q;          // 1.0 in u(Q+1).Q
   localparam logic [Q+1:0] OneWide = (Q + 2)'(1) << Q;
 
@@ -76,7 +97,8 @@ module dmvr_composite #(
   logic [Q:0]     acc_q, acc_d;             // opacity accumulator of the ray in flight
   logic           drop_q, drop_d;           // the ray terminated; drop up to its last beat
   logic           stop_q;
-  logic [CountBits-1:0] discarded_q;
+  logic [RayBits-1:0] stop_ray_q;
+  logic [CountBits-1:0] discarded_q, samples_q;
   logic           adv;                      // the pipeline moves at this edge
   logic           in_fire;
   logic [A:0]     in_alpha;
@@ -105,7 +127,7 @@ module dmvr_composite #(
     wgt     = (Q + 1)'((WgtProdW'(trans) * WgtProdW'(in_alpha) + RndA) >> A);
     acc_sum = (Q + 2)'(acc_q) + (Q + 2)'(wgt);
     acc_new = (acc_sum > OneWide) ? One : acc_sum[Q:0];
-    reach   = ~in_empty & (in_alpha != '0) & (acc_new >= ert_i);
+    reach   = ~mip_i & ~in_empty & (in_alpha != '0) & (acc_new >= ert_i);
     ends    = in_empty | in_last | reach;
   end
 
@@ -131,6 +153,7 @@ module dmvr_composite #(
       drop_q      <= 1'b0;
       stop_q      <= 1'b0;
       discarded_q <= '0;
+      samples_q   <= '0;
       s1_valid_q  <= 1'b0;
     end else begin
       acc_q  <= acc_d;
@@ -139,6 +162,9 @@ module dmvr_composite #(
       if (in_fire && drop_q) begin
         discarded_q <= discarded_q + CountBits'(1);
       end
+      if (in_fire && !drop_q && !in_empty && !mip_i) begin
+        samples_q <= samples_q + CountBits'(1);
+      end
       if (adv) begin
         s1_valid_q <= s1_valid_d;
       end
@@ -146,8 +172,15 @@ module dmvr_composite #(
   end
 
   always_ff @(posedge clk_i) begin
+    if (in_fire) begin
+      stop_ray_q <= in_data_i[RayLsb +: RayBits];
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
     if (adv && s1_valid_d) begin
-      s1_wgt_q    <= in_empty ? '0 : wgt;
+      // MIP carries the alpha in s1_wgt_q (it is at most 2^A <= 2^Q).
+      s1_wgt_q    <= in_empty ? '0 : (mip_i ? (Q + 1)'(in_alpha) : wgt);
       s1_colour_q <= in_data_i[0 +: 3 * (C + 1)];
       s1_end_q    <= ends;
       s1_term_q   <= reach & ~in_last;
@@ -158,6 +191,7 @@ module dmvr_composite #(
   logic [3*(Q+1)-1:0] col_q, col_d, col_new;
   logic               s2_valid_q, s2_valid_d;
   logic [3*(Q+1)-1:0] s2_col_q;
+  logic [3*MipProdW-1:0] mip_prod, s2_mip_q;  // MIP: c_i * a
   logic               s2_term_q;
 
   for (genvar i = 0; i < 3; i++) begin : g_col
@@ -168,6 +202,7 @@ module dmvr_composite #(
     assign term = (Q + 1)'((ColProdW'(s1_wgt_q) * ColProdW'(c) + RndC) >> C);
     assign sum  = (Q + 2)'(col_q[i * (Q + 1) +: Q + 1]) + (Q + 2)'(term);
     assign col_new[i * (Q + 1) +: Q + 1] = (sum > OneWide) ? One : sum[Q:0];
+    assign mip_prod[i * MipProdW +: MipProdW] = MipProdW'(c) * MipProdW'(s1_wgt_q[A:0]);
   end
 
   always_comb begin
@@ -192,6 +227,7 @@ module dmvr_composite #(
   always_ff @(posedge clk_i) begin
     if (adv && s2_valid_d) begin
       s2_col_q  <= col_new;
+      s2_mip_q  <= mip_prod;
       s2_term_q <= s1_term_q;
     end
   end
@@ -201,9 +237,12 @@ module dmvr_composite #(
 
   for (genvar i = 0; i < 3; i++) begin : g_pix
     logic [PixProdW-1:0] col;
-    assign col = PixProdW'(s2_col_q[i * (Q + 1) +: Q + 1]);
-    // Col * 255 as (Col << 8) - Col: no multiplier for the constant.
-    assign pix[i * 8 +: 8] = 8'((((col << 8) - col) + RndQ) >> Q);
+    logic [MipPixW-1:0]  prod;
+    assign col  = PixProdW'(s2_col_q[i * (Q + 1) +: Q + 1]);
+    assign prod = MipPixW'(s2_mip_q[i * MipProdW +: MipProdW]);
+    // x * 255 as (x << 8) - x: no multiplier for the constant.
+    assign pix[i * 8 +: 8] = mip_i ? 8'((((prod << 8) - prod) + RndCA) >> (C + A))
+                                   : 8'((((col << 8) - col) + RndQ) >> Q);
   end
   assign pix[PixWidth-1] = s2_term_q;
 
@@ -221,7 +260,9 @@ module dmvr_composite #(
   );
 
   assign stop_o      = stop_q;
+  assign stop_ray_o  = stop_ray_q;
   assign discarded_o = discarded_q;
+  assign samples_o   = samples_q;
 
 `ifndef SYNTHESIS
   InHold: assert property (@(posedge clk_i) disable iff (rst_i)
@@ -238,6 +279,9 @@ module dmvr_composite #(
   // The guards of §8.7 never engage on such input.
   AccGuard: assert property (@(posedge clk_i) disable iff (rst_i)
               in_fire && !drop_q && !in_empty |-> acc_sum <= OneWide);
+  // In MIP mode every beat is a whole ray.
+  MipWhole: assert property (@(posedge clk_i) disable iff (rst_i)
+              in_valid_i && mip_i |-> in_data_i[CtlLsb] && in_data_i[LastBit]);
   // An empty beat is a whole ray: it never arrives inside one.
   logic in_ray_q;
   always_ff @(posedge clk_i) begin

@@ -1,12 +1,17 @@
 // dmvr: one program that drives every model (DESIGN §6).
-//   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json]
+//   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json] [RTL]
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
+//                [RTL]
+//   RTL options (--model rtl only): --memory-latency N, --memory-reorder, --seed N,
+//                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
+//   dmvr synth rpu [--family xcv|xc7] [--config NAME] [--json OUT.json]     (synth.h)
 // Bad input of any kind is one "dmvr: error: ..." line and exit status 1, before any output
 // file is written; usage errors exit with CLI11's status and message.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +31,7 @@
 #include "dmvr/scene_volume.h"
 #include "models.h"
 #include "sweep.h"
+#include "synth.h"
 
 namespace {
 
@@ -61,15 +67,102 @@ void write_json(const json& doc, const fs::path& file) {
 
 json stats_json(const dmvr::RenderStats& s, const std::string& model, const std::string& config,
                 const dmvr::Scene& scene) {
-  return {{"model", model},
-          {"config", config},
-          {"scene", scene.path.string()},
-          {"width", scene.camera.width},
-          {"height", scene.camera.height},
-          {"wall_seconds", s.wall_seconds},
-          {"rays", s.rays},
-          {"samples", s.samples},
-          {"terminated_rays", s.terminated_rays}};
+  json j = {{"model", model},
+            {"config", config},
+            {"scene", scene.path.string()},
+            {"width", scene.camera.width},
+            {"height", scene.camera.height},
+            {"wall_seconds", s.wall_seconds},
+            {"rays", s.rays},
+            {"samples", s.samples},
+            {"terminated_rays", s.terminated_rays}};
+  if (s.hardware) {
+    const dmvr::HardwareStats& h = *s.hardware;
+    j["cycles"] = h.cycles;
+    j["samples_per_clock"] = h.cycles ? static_cast<double>(s.samples) / h.cycles : 0.0;
+    j["discarded_samples"] = h.discarded_samples;
+    json stalls = json::object(), idles = json::object();
+    for (const dmvr::StreamCycles& c : h.streams) {
+      stalls[c.stream] = c.stall;
+      idles[c.stream] = c.idle;
+    }
+    j["stall_cycles"] = stalls;
+    j["idle_cycles"] = idles;
+  }
+  return j;
+}
+
+// The options of the rtl model, shared by render and compare.
+struct RtlArgs {
+  unsigned memory_latency = 8;
+  bool memory_reorder = false;
+  std::uint64_t seed = 1;
+  std::string trace, trace_window, trace_pixel;
+  CLI::Option* latency_option = nullptr;
+};
+
+void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
+  args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
+                                        "rtl: ideal memory latency in cycles (default 8)")
+                            ->check(CLI::Range(1u, 100000u));
+  cmd->add_flag("--memory-reorder", args.memory_reorder,
+                "rtl: the ideal memory answers in random order");
+  cmd->add_option("--seed", args.seed, "rtl: seed of the memory order and initial values");
+  cmd->add_option("--trace", args.trace, "rtl: write an FST waveform");
+  cmd->add_option("--trace-window", args.trace_window,
+                  "rtl: trace the cycles FIRST:END (END excluded)");
+  cmd->add_option("--trace-pixel", args.trace_pixel,
+                  "rtl: trace the cycles of pixel X,Y's ray only");
+}
+
+// "A:B" or "X,Y" as two non-negative integers; `what` names the option in the error.
+std::pair<std::uint64_t, std::uint64_t> parse_pair(const std::string& text, char sep,
+                                                   const std::string& what) {
+  const std::size_t at = text.find(sep);
+  const auto number = [&](const std::string& part) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos ||
+        part.size() > 18)
+      throw dmvr::Error(what + " '" + text + "': expected two non-negative integers separated by '" +
+                        sep + "'");
+    return std::stoull(part);
+  };
+  if (at == std::string::npos) number("");
+  return {number(text.substr(0, at)), number(text.substr(at + 1))};
+}
+
+// The rtl model's options; RTL options given without the rtl model are an error.
+dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config,
+                                  bool rtl_runs) {
+  const bool given = !args.trace.empty() || !args.trace_window.empty() ||
+                     !args.trace_pixel.empty() || args.memory_reorder ||
+                     args.latency_option->count() > 0;
+  if (given && !rtl_runs)
+    throw dmvr::Error("--memory-latency, --memory-reorder and --trace* need the rtl model");
+  if ((!args.trace_window.empty() || !args.trace_pixel.empty()) && args.trace.empty())
+    throw dmvr::Error("--trace-window and --trace-pixel need --trace FILE.fst");
+  if (!args.trace_window.empty() && !args.trace_pixel.empty())
+    throw dmvr::Error("give --trace-window or --trace-pixel, not both");
+  dmvr::rpu::RtlOptions o;
+  o.config = config;
+  o.memory_latency = args.memory_latency;
+  o.memory_reorder = args.memory_reorder;
+  o.seed = args.seed;
+  o.trace_file = args.trace;
+  if (!args.trace.empty()) check_writable_location(args.trace, "trace");
+  if (!args.trace_window.empty()) {
+    const auto [first, end] = parse_pair(args.trace_window, ':', "--trace-window");
+    if (end <= first) throw dmvr::Error("--trace-window '" + args.trace_window + "' is empty");
+    o.trace_start = first;
+    o.trace_end = end;
+  }
+  if (!args.trace_pixel.empty()) {
+    const auto [x, y] = parse_pair(args.trace_pixel, ',', "--trace-pixel");
+    if (x > 8191 || y > 8191)
+      throw dmvr::Error("--trace-pixel '" + args.trace_pixel + "' is outside any image");
+    o.trace_pixel_x = static_cast<int>(x);
+    o.trace_pixel_y = static_cast<int>(y);
+  }
+  return o;
 }
 
 // PSNR is infinite for identical images; JSON has no infinity, so it is null there.
@@ -84,6 +177,7 @@ json difference_json(const std::string& a, const std::string& b, const dmvr::Ima
 
 struct RenderArgs {
   std::string scene, output, model = "float", config = "default", stats;
+  RtlArgs rtl;
 };
 
 int run_render(const RenderArgs& args) {
@@ -91,9 +185,10 @@ int run_render(const RenderArgs& args) {
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   check_writable_location(args.output, "image");
   if (!args.stats.empty()) check_writable_location(args.stats, "statistics");
+  const dmvr::rpu::RtlOptions rtl = rtl_options(args.rtl, args.config, args.model == "rtl");
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   const dmvr::RenderResult r =
-      dmvr::run_model(args.model, scene, volume, formats, terminal_progress(args.model));
+      dmvr::run_model(args.model, scene, volume, formats, terminal_progress(args.model), rtl);
   dmvr::write_png(r.image, args.output);
   if (!args.stats.empty())
     write_json(stats_json(r.stats, args.model, args.config, scene), args.stats);
@@ -103,13 +198,17 @@ int run_render(const RenderArgs& args) {
 struct CompareArgs {
   std::string scene, config = "default", reference, json_out;
   std::vector<std::string> models;
+  RtlArgs rtl;
 };
 
 int run_compare(const CompareArgs& args) {
   const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(args.config));
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   if (!args.json_out.empty()) check_writable_location(args.json_out, "comparison");
-  const std::vector<std::string> models = args.models.empty() ? dmvr::model_names() : args.models;
+  const std::vector<std::string> models =
+      args.models.empty() ? dmvr::default_compare_models() : args.models;
+  const dmvr::rpu::RtlOptions rtl = rtl_options(
+      args.rtl, args.config, std::find(models.begin(), models.end(), "rtl") != models.end());
   std::vector<std::pair<std::string, dmvr::Image>> images;
   if (!args.reference.empty()) {
     dmvr::Image ref = dmvr::read_image(args.reference);
@@ -123,7 +222,7 @@ int run_compare(const CompareArgs& args) {
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   json stats = json::object();
   for (const std::string& m : models) {
-    dmvr::RenderResult r = dmvr::run_model(m, scene, volume, formats, terminal_progress(m));
+    dmvr::RenderResult r = dmvr::run_model(m, scene, volume, formats, terminal_progress(m), rtl);
     stats[m] = stats_json(r.stats, m, args.config, scene);
     images.emplace_back(m, std::move(r.image));
   }
@@ -156,12 +255,14 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--config", render.config,
                          "fixed-point configuration (hdl/configs/NAME.json)");
   render_cmd->add_option("--stats", render.stats, "write frame statistics (JSON)");
+  add_rtl_options(render_cmd, render.rtl);
 
   CompareArgs compare;
   CLI::App* compare_cmd =
       app.add_subcommand("compare", "render a scene with several models and compare the images");
   compare_cmd->add_option("scene", compare.scene, "scene file (JSON)")->required();
-  compare_cmd->add_option("--models", compare.models, "comma-separated models (default: all)")
+  compare_cmd->add_option("--models", compare.models,
+                          "comma-separated models (default: float,exact,fixed)")
       ->delimiter(',')
       ->check(CLI::IsMember(dmvr::model_names()));
   compare_cmd->add_option("--config", compare.config,
@@ -169,6 +270,7 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--reference", compare.reference,
                           "an outside image to compare every model with");
   compare_cmd->add_option("--json", compare.json_out, "write the comparison (JSON)");
+  add_rtl_options(compare_cmd, compare.rtl);
 
   dmvr::SweepArgs sweep;
   CLI::App* sweep_cmd = app.add_subcommand(
@@ -183,10 +285,20 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--plot", sweep.plot, "PSNR chart (SVG)");
   sweep_cmd->add_option("--markdown", sweep.markdown, "table (Markdown)");
 
+  dmvr::SynthArgs synth;
+  CLI::App* synth_cmd = app.add_subcommand(
+      "synth", "synthesise a unit with Yosys and tabulate its resources per sub-unit");
+  synth_cmd->add_option("unit", synth.unit, "unit (rpu)")->required();
+  synth_cmd->add_option("--family", synth.family, "Xilinx family: xcv (Virtex-E) or xc7");
+  synth_cmd->add_option("--config", synth.config,
+                        "fixed-point configuration (hdl/configs/NAME.json)");
+  synth_cmd->add_option("--json", synth.json_out, "write the table (JSON)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (render_cmd->parsed()) return run_render(render);
     if (sweep_cmd->parsed()) return dmvr::run_sweep(sweep);
+    if (synth_cmd->parsed()) return dmvr::run_synth(synth);
     return run_compare(compare);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dmvr: error: %s\n", e.what());

@@ -7,6 +7,7 @@
 
 #include "dmvr/float_renderer.h"
 #include "dmvr/formats.h"
+#include "dmvr/rpu/rtl_renderer.h"
 #include "dmvr/scene.h"
 #include "dmvr/volume.h"
 
@@ -17,8 +18,13 @@ namespace dmvr {
 //        continuous transfer function), so `compare --models float,exact` measures the
 //        hardware's approximations alone.
 // fixed: the bit-exact integer model of the hardware, in the widths of `formats`.
+// rtl:   the verilated dmvr_rpu of configuration rtl.config (whose widths `formats` must be),
+//        cycle by cycle behind an ideal memory (rpu/rtl_renderer.h).
 const std::vector<std::string>& model_names();
+// What `dmvr compare` runs without --models: rtl only when asked (it is slow).
+const std::vector<std::string>& default_compare_models();
 RenderResult run_model(const std::string& name, const Scene& scene, const Volume& volume,
-                       const Formats& formats, const Progress& progress);
+                       const Formats& formats, const Progress& progress,
+                       const rpu::RtlOptions& rtl = {});
 
 }  // namespace dmvr

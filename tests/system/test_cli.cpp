@@ -21,16 +21,8 @@ namespace fs = std::filesystem;
 using dmvr::test::CommandResult;
 using dmvr::test::run;
 
-class Cli : public ::testing::Test {
+class Cli : public dmvr::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dmvr_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string write_scene(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;
     return path(name);
@@ -40,7 +32,6 @@ class Cli : public ::testing::Test {
       if (e.path().filename() != keep) return false;
     return true;
   }
-  fs::path dir_;
 };
 
 const std::string kScenes = std::string(DMVR_ASSETS) + "/scenes/";

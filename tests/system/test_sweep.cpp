@@ -75,22 +75,16 @@ bool balanced_tags(const std::string& xml) {
   return open.empty();
 }
 
-class Sweep : public ::testing::Test {
+class Sweep : public dmvr::test::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dmvr_sweep_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     // The default (synthetic, shaded) scene, small enough for a test.
     json scene = json::parse(std::ifstream(std::string(DMVR_ASSETS) + "/scenes/default.json"));
     scene["volume"]["size"] = 32;
     scene["camera"]["width"] = scene["camera"]["height"] = 24;
     scene_ = write_scene("small.json", scene);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string write_scene(const std::string& name, const json& scene) const {
     std::ofstream(path(name)) << scene.dump(2);
     return path(name);
@@ -101,7 +95,6 @@ class Sweep : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-  fs::path dir_;
   std::string scene_;
 };
 

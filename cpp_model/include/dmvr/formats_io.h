@@ -16,10 +16,11 @@ void validate_formats(const Formats& f, const std::string& where);
 // Parses and validates a configuration file; errors name the file and the key.
 Formats load_formats(const std::filesystem::path& file);
 
-// hdl/configs/NAME.json of this source tree; an error lists the configurations there.
-// The names of the configurations in DMVR_CONFIG_DIR (hdl/configs), sorted.
+// The names of the configurations in DMVR_CONFIG_DIR (hdl/configs by default), sorted.
 std::vector<std::string> config_names();
 
+// DMVR_CONFIG_DIR/NAME.json; an error lists the configurations there. A name ending in .json
+// is a file name, taken as it is (an error if it does not exist).
 std::filesystem::path config_file(const std::string& name);
 
 }  // namespace dmvr

@@ -5,15 +5,32 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "dmvr/image.h"
 #include "dmvr/pixel_result.h"
 
 namespace dmvr {
 
+// What a cycle-level model (rtl) adds: clock cycles of the frame, and per stream between the
+// units (in pipeline order) the cycles in which a beat waited (valid, not ready) and in which
+// none was offered.
+struct StreamCycles {
+  std::string stream;
+  uint64_t stall = 0, idle = 0;
+};
+struct HardwareStats {
+  uint64_t cycles = 0;
+  uint64_t discarded_samples = 0;  // issued after early ray termination, dropped
+  std::vector<StreamCycles> streams;
+};
+
 struct RenderStats {
   double wall_seconds = 0.0;
   uint64_t rays = 0, samples = 0, terminated_rays = 0;
+  std::optional<HardwareStats> hardware;
 };
 
 struct RenderResult {

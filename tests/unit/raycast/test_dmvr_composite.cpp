@@ -1,13 +1,14 @@
-// Unit test: hdl/raycast/dmvr_composite.sv against dmvr::composite() and
-// dmvr::composite_pixel() (cpp_model/src/fixed/composite.cpp) used exactly as
+// Unit test: hdl/raycast/dmvr_composite.sv against dmvr::composite(),
+// dmvr::composite_pixel() and dmvr::mip_pixel() (cpp_model/src/fixed/composite.cpp) used as
 // render_ray_fixed() uses them (cpp_model/src/fixed/pipeline.cpp): a transparent sample is not
 // composited, the first composited sample with Acc >= ERT ends the ray, terminated = it was not
 // the ray's last sample. Random rays (lengths 0 via `empty`, 1, short and long; colours and
 // alphas from 0 to 1.0, opaque runs; terminated rays whose tail the caster cut short), frames
 // of ERT values from 0 to 2^Q, random source idles and sink stalls, in the default and narrow
 // configurations and on the Yosys xc7 netlist. Every pixel beat is scoreboarded; stop_o and
-// discarded_o are compared with the model at every cycle (stop_o one cycle after the
-// terminating sample is taken, discarded_o counting the dropped beats taken so far).
+// discarded_o, samples_o are compared with the model at every cycle (stop_o and stop_ray_o one
+// cycle after the terminating sample is taken, the counters counting the beats taken so far).
+// MIP frames (one beat per ray, random tables, empty rays) alternate with compositing frames.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,18 +52,21 @@ using dmvr::unit::ParamName;
 constexpr const char* kUnit = "dmvr_composite";
 constexpr std::uint64_t kWatchdogCycles = 2000;
 constexpr unsigned kLatency = 3;  // ending sample in -> pixel out
+constexpr unsigned kRayBits = 8;  // the RTL's default RayBits
 
 // The unit's ports behind a class-independent face.
 class CompositePorts {
  public:
   virtual ~CompositePorts() = default;
   virtual void drive(bool in_valid, std::uint64_t in_data, bool pixel_ready,
-                     std::uint64_t ert) = 0;
+                     std::uint64_t ert, bool mip) = 0;
   virtual bool in_ready() = 0;
   virtual bool pixel_valid() = 0;
   virtual std::uint64_t pixel_data() = 0;
   virtual bool stop() = 0;
+  virtual std::uint64_t stop_ray() = 0;
   virtual std::uint64_t discarded() = 0;
+  virtual std::uint64_t samples() = 0;
   virtual void tick() = 0;
   virtual void reset() = 0;
   virtual std::uint64_t cycle() const = 0;
@@ -74,17 +78,20 @@ class CompositeDut final : public CompositePorts {
   CompositeDut(const std::string& name, std::uint64_t seed)
       : sim_(name, seed, dmvr::sim::TraceRequest::from_env(name)) {}
   void drive(bool in_valid, std::uint64_t in_data, bool pixel_ready,
-             std::uint64_t ert) override {
+             std::uint64_t ert, bool mip) override {
     dmvr::sim::drive_in(sim_.dut(), in_valid, in_data);
     sim_->pixel_ready_i = pixel_ready;
     sim_->ert_i = static_cast<std::remove_reference_t<decltype(sim_->ert_i)>>(ert);
+    sim_->mip_i = mip;
     sim_.eval();
   }
   bool in_ready() override { return sim_->in_ready_o; }
   bool pixel_valid() override { return sim_->pixel_valid_o; }
   std::uint64_t pixel_data() override { return sim_->pixel_data_o; }
   bool stop() override { return sim_->stop_o; }
+  std::uint64_t stop_ray() override { return sim_->stop_ray_o; }
   std::uint64_t discarded() override { return sim_->discarded_o; }
+  std::uint64_t samples() override { return sim_->samples_o; }
   void tick() override { sim_.tick(); }
   void reset() override { sim_.reset(); }
   std::uint64_t cycle() const override { return sim_.cycle(); }
@@ -128,6 +135,8 @@ struct Beat {
   std::uint64_t data = 0;
   bool terminates = false;  // reaches ERT before the ray's last sample: stop_o next cycle
   bool dropped = false;     // after the terminating sample: taken, dropped, counted
+  bool composited = false;  // counted by samples_o
+  std::uint64_t ray = 0;    // its ctl ray field
 };
 
 struct Ray {
@@ -140,16 +149,22 @@ class Stimulus {
  public:
   Stimulus(const Formats& f, Rng& rng) : f_(f), rng_(rng) {}
 
-  std::uint64_t pack(const std::array<std::int64_t, 3>& c, std::int64_t a, bool last,
-                     bool empty) const {
-    const unsigned cw = f_.color_bits + 1, aw = f_.alpha_bits + 1;
+  // Bit position of the ctl field (first, last, empty, ray).
+  unsigned ctl_lsb() const { return 3 * (f_.color_bits + 1) + f_.alpha_bits + 1; }
+
+  std::uint64_t pack(const std::array<std::int64_t, 3>& c, std::int64_t a, bool first,
+                     bool last, bool empty, std::uint64_t ray) const {
+    const unsigned cw = f_.color_bits + 1;
     std::uint64_t d = 0;
     for (int i = 0; i < 3; ++i) d |= static_cast<std::uint64_t>(c[i]) << (i * cw);
     d |= static_cast<std::uint64_t>(a) << (3 * cw);
-    d |= static_cast<std::uint64_t>(last) << (3 * cw + aw);
-    d |= static_cast<std::uint64_t>(empty) << (3 * cw + aw + 1);
-    return d;
+    const std::uint64_t ctl = std::uint64_t{first} | std::uint64_t{last} << 1 |
+                              std::uint64_t{empty} << 2 | ray << 3;
+    return d | ctl << ctl_lsb();
   }
+
+  // The next ray's ctl ray field (a sequence number modulo 2^kRayBits).
+  std::uint64_t next_ray() { return next_ray_++ & ((1u << kRayBits) - 1); }
 
   // Unit values in [0, 2^bits]: the ends and tiny values are common.
   std::int64_t unit_value(unsigned bits, unsigned zero_pct, unsigned one_pct) {
@@ -168,10 +183,12 @@ class Stimulus {
     regs.formats = f_;
     regs.ert = ert;
     Ray ray;
+    const std::uint64_t id = next_ray();
     if (n == 0) {
       // The empty beat's other fields are ignored: random bits there.
-      const std::uint64_t junk = rng_.bits(3 * (f_.color_bits + 1) + f_.alpha_bits + 2);
-      ray.beats.push_back({junk | pack({0, 0, 0}, 0, false, true), false, false});
+      const std::uint64_t junk = rng_.bits(ctl_lsb());
+      ray.beats.push_back({junk | pack({0, 0, 0}, 0, true, true, true, id), false, false, false,
+                           id});
       ray.pixel = 0;
       return ray;
     }
@@ -198,7 +215,7 @@ class Stimulus {
         a = unit_value(f_.alpha_bits, 25, 15);
       }
       const bool last = k == n - 1;
-      Beat beat{pack(c, a, last, false), false, false};
+      Beat beat{pack(c, a, k == 0, last, false, id), false, false, false, id};
       if (ended) {
         beat.dropped = true;
       } else if (a != 0) {
@@ -216,16 +233,49 @@ class Stimulus {
           }
         }
       }
+      beat.composited = !beat.dropped;
       ray.beats.push_back(beat);
     }
     if (cut_at < n) {
       ray.beats.resize(static_cast<std::size_t>(cut_at));
-      ray.beats.back().data |= std::uint64_t{1} << (3 * (f_.color_bits + 1) + f_.alpha_bits + 1);
+      ray.beats.back().data |= std::uint64_t{1} << (ctl_lsb() + 1);
     }
     const std::array<std::uint8_t, 3> px = dmvr::composite_pixel(acc, f_);
     ray.pixel = px[0] | (std::uint64_t{px[1]} << 8) | (std::uint64_t{px[2]} << 16) |
                 (std::uint64_t{ray.terminated} << 24);
     return ray;
+  }
+
+  // A MIP ray: its one beat is the classified largest density, TF[j] of a random table (an
+  // exact table point, so the lookup returns the entry whatever tf_frac_bits), or the empty
+  // beat of a ray without samples (the model's largest density -1).
+  Ray mip_ray(const dmvr::FrameRegisters& regs) {
+    Ray ray;
+    const std::uint64_t id = next_ray();
+    const bool empty = rng_.percent(10);
+    const std::int64_t j = rng_.below(static_cast<std::uint32_t>(regs.tf.size()));
+    const dmvr::TfEntry& e = regs.tf[static_cast<std::size_t>(j)];
+    const std::uint64_t data = empty ? rng_.bits(ctl_lsb()) | pack({0, 0, 0}, 0, true, true,
+                                                                    true, id)
+                                     : pack({e.r, e.g, e.b}, e.a, true, true, false, id);
+    ray.beats.push_back({data, false, false, false, id});
+    const std::array<std::uint8_t, 3> px =
+        dmvr::mip_pixel(empty ? -1 : j << f_.weight_bits, regs);
+    ray.pixel = px[0] | (std::uint64_t{px[1]} << 8) | (std::uint64_t{px[2]} << 16);
+    return ray;
+  }
+
+  // A random MIP table with the extremes 0 and 1.0 common.
+  dmvr::FrameRegisters mip_registers() {
+    dmvr::FrameRegisters regs;
+    regs.formats = f_;
+    regs.mip = true;
+    regs.tf.resize(std::size_t{1} << f_.density_bits);
+    for (dmvr::TfEntry& e : regs.tf) {
+      e = {unit_value(f_.color_bits, 10, 10), unit_value(f_.color_bits, 10, 10),
+           unit_value(f_.color_bits, 10, 10), unit_value(f_.alpha_bits, 10, 10)};
+    }
+    return regs;
   }
 
   // Random length: 0 and 1 often, mostly short, sometimes long.
@@ -240,6 +290,7 @@ class Stimulus {
  private:
   const Formats& f_;
   Rng& rng_;
+  std::uint64_t next_ray_ = 0;
 };
 
 // ERT values of a run's frames: never before full (2^Q), 0 (the first composited sample),
@@ -255,6 +306,7 @@ std::vector<std::int64_t> ert_values(const Formats& f, Rng& rng) {
 struct Frame {
   std::int64_t ert;
   std::vector<Ray> rays;
+  bool mip = false;
 };
 
 struct RunStats {
@@ -276,9 +328,18 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
   RunStats stats;
   std::deque<Beat> sent;            // annotations of the beats in the source, in order
   bool stop_next = false;           // the model's stop_o for the coming cycle
+  std::uint64_t stop_ray = 0;       // the model's stop_ray_o when stop_o is high
   std::uint64_t discarded = 0;      // the model's discarded_o
+  std::uint64_t samples = 0;        // the model's samples_o
+  const auto check_counters = [&](bool stop, std::uint64_t ray, std::uint64_t dropped,
+                                  std::uint64_t composited) {
+    check_port(bench.label, dut.cycle(), "stop_o", dut.stop(), stop);
+    if (stop) check_port(bench.label, dut.cycle(), "stop_ray_o", dut.stop_ray(), ray);
+    check_port(bench.label, dut.cycle(), "discarded_o", dut.discarded(), dropped);
+    check_port(bench.label, dut.cycle(), "samples_o", dut.samples(), composited);
+  };
 
-  dut.drive(false, 0, false, 0);
+  dut.drive(false, 0, false, 0, false);
   dut.reset();
   for (const Frame& frame : frames) {
     for (const Ray& ray : frame.rays) {
@@ -291,9 +352,9 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
     while (pixels.outstanding() != 0 || source.pending() != 0) {
       const bool in_valid = source.valid();
       const std::uint64_t in_data = source.data();
-      dut.drive(in_valid, in_data, sink.ready(), static_cast<std::uint64_t>(frame.ert));
-      check_port(bench.label, dut.cycle(), "stop_o", dut.stop(), stop_next);
-      check_port(bench.label, dut.cycle(), "discarded_o", dut.discarded(), discarded);
+      dut.drive(in_valid, in_data, sink.ready(), static_cast<std::uint64_t>(frame.ert),
+                frame.mip);
+      check_counters(stop_next, stop_ray, discarded, samples);
       bool moved = false;
       const bool in_ready = dut.in_ready();
       stats.log.in_stalls += in_ready ? 0 : 1;
@@ -302,7 +363,9 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
         const Beat beat = sent.front();
         sent.pop_front();
         stop_next = beat.terminates;
+        stop_ray = beat.ray;
         discarded += beat.dropped ? 1 : 0;
+        samples += beat.composited && !frame.mip ? 1 : 0;
         stats.log.in_at.push_back(dut.cycle());
         moved = true;
       }
@@ -318,9 +381,8 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
     }
     // Drained: nothing more comes out; ERT may change.
     for (int i = 0; i < 3; ++i) {
-      dut.drive(false, 0, true, static_cast<std::uint64_t>(frame.ert));
-      check_port(bench.label, dut.cycle(), "stop_o", dut.stop(), stop_next);
-      check_port(bench.label, dut.cycle(), "discarded_o", dut.discarded(), discarded);
+      dut.drive(false, 0, true, static_cast<std::uint64_t>(frame.ert), frame.mip);
+      check_counters(stop_next, stop_ray, discarded, samples);
       check_port(bench.label, dut.cycle(), "pixel_valid_o (drained)", dut.pixel_valid(), false);
       stop_next = false;
       dut.tick();
@@ -371,6 +433,29 @@ TEST_P(CompositeRandom, MatchesModel) {
   EXPECT_GT(stats.pixels - stats.terminated, 300u);
   EXPECT_GT(stats.graded, 300u);
   EXPECT_GT(stats.discarded, 100u);
+}
+
+// MIP frames between compositing frames: every ray one beat, the pixel of mip_pixel(), no
+// stop, nothing discarded or counted; compositing works as before after a MIP frame.
+TEST_P(CompositeRandom, MipMatchesModel) {
+  const auto& [point, profile] = GetParam();
+  Bench<CompositePorts> bench(kUnit, point, profile.name);
+  const Formats f = formats_of(point);
+  Stimulus stim(f, bench.rng);
+  const std::int64_t ert = (std::int64_t{1} << f.accum_bits) * 95 / 100;
+  std::vector<Frame> frames;
+  for (int n = 0; n < 3; ++n) {
+    const dmvr::FrameRegisters regs = stim.mip_registers();
+    Frame mip{0, {}, true};
+    for (int i = 0; i < 400; ++i) mip.rays.push_back(stim.mip_ray(regs));
+    frames.push_back(std::move(mip));
+    Frame composite{ert, {}};
+    for (int i = 0; i < 40; ++i) composite.rays.push_back(stim.ray(stim.length(), ert));
+    frames.push_back(std::move(composite));
+  }
+  const RunStats stats = run(profile, frames, bench);
+  EXPECT_GT(stats.graded, 600u);
+  EXPECT_EQ(stats.pixels, 3u * 440u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sweep, CompositeRandom,

@@ -34,9 +34,14 @@
 #include "dmvr/harness/watchdog.h"
 #include "interpolate_points.h"
 #include "unit_test.h"
+#include "wide_bits.h"
 
 namespace {
 
+using dmvr::unit::Bits;
+using dmvr::unit::to_port;
+using dmvr::unit::from_port;
+using dmvr::unit::sext;
 using dmvr::sim::Rng;
 using dmvr::sim::SinkScript;
 using dmvr::sim::StreamLog;
@@ -52,63 +57,8 @@ constexpr unsigned kLatency = 3;
 constexpr unsigned kCapacity = 4;
 
 // A beat of any width, as 32-bit words LSB first (the ports are wider than 64 bits).
-class Bits {
- public:
-  explicit Bits(unsigned width) : width_(width), words_((width + 31) / 32, 0) {}
-  unsigned width() const { return width_; }
-  const std::vector<std::uint32_t>& words() const { return words_; }
-  std::vector<std::uint32_t>& words() { return words_; }
-
-  // Bits [pos, pos + n) = value (n <= 64, value masked to n bits).
-  void put(unsigned pos, unsigned n, std::uint64_t value) {
-    for (unsigned i = 0; i < n; ++i) {
-      const unsigned b = pos + i;
-      const std::uint32_t bit = std::uint32_t{1} << (b % 32);
-      if ((value >> i) & 1) {
-        words_[b / 32] |= bit;
-      } else {
-        words_[b / 32] &= ~bit;
-      }
-    }
-  }
-  std::uint64_t get(unsigned pos, unsigned n) const {
-    std::uint64_t v = 0;
-    for (unsigned i = 0; i < n; ++i) {
-      const unsigned b = pos + i;
-      v |= std::uint64_t{(words_[b / 32] >> (b % 32)) & 1u} << i;
-    }
-    return v;
-  }
-
- private:
-  unsigned width_;
-  std::vector<std::uint32_t> words_;
-};
 
 // Verilator port <-> Bits: CData..QData up to 64 bits, VlWide<N> above.
-template <class Port>
-void to_port(Port& port, const Bits& bits) {
-  if constexpr (std::is_integral_v<Port>) {
-    port = static_cast<Port>(bits.get(0, bits.width()));
-  } else {
-    for (std::size_t i = 0; i < bits.words().size(); ++i) port.at(i) = bits.words()[i];
-  }
-}
-template <class Port>
-Bits from_port(const Port& port, unsigned width) {
-  Bits bits(width);
-  if constexpr (std::is_integral_v<Port>) {
-    bits.put(0, width, static_cast<std::uint64_t>(port));
-  } else {
-    for (std::size_t i = 0; i < bits.words().size(); ++i) bits.words()[i] = port.at(i);
-  }
-  return bits;
-}
-
-int64_t sext(std::uint64_t v, unsigned n) {
-  const std::uint64_t half = std::uint64_t{1} << (n - 1);
-  return static_cast<int64_t>((v ^ half) - half);
-}
 
 // The stream formats of one configuration and side-band width (the module header's layout).
 struct Layout {

@@ -1,0 +1,465 @@
+// dmvr_rpu: the ray processing unit, one pipeline: ray caster, sample addressing with its
+// reorder buffer, interpolation, MIP reduction, classification, shading, compositing.
+//   Latency   : a frame: start -> width x height pixels out in raster order
+//   Interfaces: reg_* host register port (docs/interfaces.md §8.9), req_*/rsp_* the memory
+//               port (§8.8), pix_* frame out (valid/ready), busy_o
+//   Model     : cpp_model/src/fixed/pipeline.cpp  dmvr::render_ray_fixed() for every pixel
+//               (bit-exact, and the architectural counts)
+//   Test      : tests/system/test_rtl_render.cpp (dmvr render --model rtl against fixed)
+// Purpose: the composition of DESIGN §2.2 behind the hardware's own interfaces, so the harness
+//   drives only registers, table loads, the memory port and frame out.
+//   Registers: reg_we_i writes reg_wdata_i to word reg_addr_i (dmvr_rpu_pkg: register r at words
+//   2r, 2r + 1); reg_rdata_o is the word at reg_addr_i, registered (one cycle after the
+//   address). A write of REG_CONTROL bit 0 starts a frame; a write of REG_TABLE_WRITE's low word
+//   writes REG_TABLE_DATA into entry [23:0] of table [27:24]. While busy, writes other than to
+//   REG_CONTROL are ignored and set the sticky STATUS_WRITE_WHILE_BUSY (cleared by a start); a
+//   start with WIDTH or HEIGHT 0 is refused and sets STATUS_BAD_START (until the next start).
+//   pix_data_o, LSB first: index[26] (py * width + px), rgb[24] (r, g, b), terminated.
+// Stop: compositing's ERT pulse goes straight back to the caster, which ends that ray; the
+// ray's samples still in the pipeline are dropped by compositing (REG_DISCARDED).
+`default_nettype none
+
+module dmvr_rpu #(
+  parameter  int unsigned RayBits   = 8,   // ray sequence number: > the beats in flight
+  parameter  int unsigned TagBits   = 4,   // memory tags = reorder-buffer slots
+  localparam int unsigned F   = dmvr_fixed_pkg::POS_FRAC,
+  localparam int unsigned P   = dmvr_fixed_pkg::POS_INT + F,
+  localparam int unsigned PX  = dmvr_fixed_pkg::DIM_BITS + F,
+  localparam int unsigned NB  = dmvr_fixed_pkg::DIM_BITS,
+  localparam int unsigned DW  = dmvr_fixed_pkg::DIR_FRAC + 3,
+  localparam int unsigned W   = dmvr_fixed_pkg::WEIGHT_BITS,
+  localparam int unsigned D   = dmvr_fixed_pkg::DENSITY_BITS,
+  localparam int unsigned G   = dmvr_fixed_pkg::GRADIENT_BITS,
+  localparam int unsigned C   = dmvr_fixed_pkg::COLOR_BITS,
+  localparam int unsigned A   = dmvr_fixed_pkg::ALPHA_BITS,
+  localparam int unsigned Q   = dmvr_fixed_pkg::ACCUM_BITS,
+  localparam int unsigned R   = dmvr_fixed_pkg::RSQRT_FRAC,
+  localparam int unsigned S   = dmvr_fixed_pkg::RSQRT_SEED_BITS,
+  localparam int unsigned NF  = dmvr_fixed_pkg::NORMAL_FRAC,
+  localparam int unsigned SP  = dmvr_fixed_pkg::SPEC_INDEX_BITS,
+  localparam int unsigned M   = dmvr_fixed_pkg::REFL_FACE_BITS,
+  localparam int unsigned RAB = dmvr_rpu_pkg::REG_ADDR_BITS,
+  localparam int unsigned ReqWidth = TagBits + 3 * NB + 4,
+  localparam int unsigned RspWidth = TagBits + 8 * 32,
+  localparam int unsigned PixWidth = 26 + 24 + 1
+) (
+  input  logic                clk_i,
+  input  logic                rst_i,
+
+  input  logic                reg_we_i,
+  input  logic [RAB-1:0]      reg_addr_i,
+  input  logic [31:0]         reg_wdata_i,
+  output logic [31:0]         reg_rdata_o,
+
+  output logic                req_valid_o,
+  input  logic                req_ready_i,
+  output logic [ReqWidth-1:0] req_data_o,
+
+  input  logic                rsp_valid_i,
+  output logic                rsp_ready_o,
+  input  logic [RspWidth-1:0] rsp_data_i,
+
+  output logic                pix_valid_o,
+  input  logic                pix_ready_i,
+  output logic [PixWidth-1:0] pix_data_o,
+
+  output logic                busy_o
+);
+  localparam int unsigned CtlWidth  = 3 + RayBits;
+  localparam int unsigned CountBits = 48;
+  localparam int unsigned RgbaW     = 3 * (C + 1) + (A + 1);
+  localparam int unsigned GradW     = 3 * (G + W);
+  localparam int unsigned SmpWidth  = 3 * PX + CtlWidth;
+  localparam int unsigned VoxWidth  = 3 * (W + 1) + 8 * 32 + CtlWidth;
+  localparam int unsigned IntWidth  = (D + W) + GradW + CtlWidth;
+  localparam int unsigned ClsWidth  = RgbaW + GradW + CtlWidth;
+  localparam int unsigned ShdWidth  = 3 * (C + 1) + (A + 1) + CtlWidth;
+  localparam int unsigned CpxWidth  = 3 * 8 + 1;  // dmvr_composite's pixel beat
+
+  // ---- register file ----
+  logic [63:0] regs_q [dmvr_rpu_pkg::NUM_REGS];
+  logic        busy_q, write_while_busy_q, bad_start_q, start;
+  logic [RAB-2:0] reg_index;
+  logic [31:0] reg_number;
+  logic        table_write;
+  // Each table takes the low bits of the entry index and of TABLE_DATA.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [23:0] table_index;
+  logic [63:0] table_data;
+  /* verilator lint_on UNUSEDSIGNAL */
+  logic [3:0]  table_number;
+
+  assign reg_index = reg_addr_i[RAB-1:1];
+  assign reg_number = 32'(reg_index);  // for comparisons with the package's int constants
+  // A start needs a picture: with WIDTH or HEIGHT 0 it is refused (dmvr_rpu_pkg::STATUS_BAD_START).
+  logic start_write;
+  assign start_write = reg_we_i && reg_number == dmvr_rpu_pkg::REG_CONTROL &&
+                       !reg_addr_i[0] && reg_wdata_i[0] && !busy_q;
+  assign start = start_write && width != '0 && height != '0;
+  assign table_write = reg_we_i && !busy_q && !reg_addr_i[0] &&
+                       reg_number == dmvr_rpu_pkg::REG_TABLE_WRITE;
+  assign table_index = reg_wdata_i[23:0];
+  assign table_number = reg_wdata_i[27:24];
+
+  always_ff @(posedge clk_i) begin
+    if (reg_we_i && !busy_q && reg_number < dmvr_rpu_pkg::REG_CYCLES &&
+        reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
+      if (reg_addr_i[0]) regs_q[reg_index][63:32] <= reg_wdata_i;
+      else regs_q[reg_index][31:0] <= reg_wdata_i;
+    end
+  end
+
+  // Frame registers as the units take them.
+  logic [12:0] width, height;
+  logic [3*(NB+1)-1:0] vol_dim;
+  logic [3*P-1:0] org_00, org_du, org_dv;
+  logic [3*DW-1:0] dir_00, dir_du, dir_dv;
+  logic [3*(F+5)-1:0] step_scale;
+  logic [3*(NF+2)-1:0] light, half;
+  logic [8*(D+W+1)-1:0] interval_lo, interval_hi;
+  logic [8*RgbaW-1:0] interval_rgba;
+  logic [63:0] mode;
+  logic mip;
+
+  assign width  = regs_q[dmvr_rpu_pkg::REG_WIDTH][12:0];
+  assign height = regs_q[dmvr_rpu_pkg::REG_HEIGHT][12:0];
+  for (genvar a = 0; a < 3; a++) begin : g_axis_regs
+    assign vol_dim[a * (NB + 1) +: NB + 1]   = regs_q[dmvr_rpu_pkg::REG_VOL_DIM + a][NB:0];
+    assign org_00[a * P +: P]                = regs_q[dmvr_rpu_pkg::REG_ORG_00 + a][P-1:0];
+    assign org_du[a * P +: P]                = regs_q[dmvr_rpu_pkg::REG_ORG_DU + a][P-1:0];
+    assign org_dv[a * P +: P]                = regs_q[dmvr_rpu_pkg::REG_ORG_DV + a][P-1:0];
+    assign dir_00[a * DW +: DW]              = regs_q[dmvr_rpu_pkg::REG_DIR_00 + a][DW-1:0];
+    assign dir_du[a * DW +: DW]              = regs_q[dmvr_rpu_pkg::REG_DIR_DU + a][DW-1:0];
+    assign dir_dv[a * DW +: DW]              = regs_q[dmvr_rpu_pkg::REG_DIR_DV + a][DW-1:0];
+    assign step_scale[a * (F + 5) +: F + 5]  = regs_q[dmvr_rpu_pkg::REG_STEP_SCALE + a][F+4:0];
+    assign light[a * (NF + 2) +: NF + 2]     = regs_q[dmvr_rpu_pkg::REG_LIGHT + a][NF+1:0];
+    assign half[a * (NF + 2) +: NF + 2]      = regs_q[dmvr_rpu_pkg::REG_HALF + a][NF+1:0];
+  end
+  for (genvar i = 0; i < 8; i++) begin : g_interval_regs
+    localparam int unsigned Lo = dmvr_rpu_pkg::REG_INTERVAL_LO + i;
+    localparam int unsigned Hi = dmvr_rpu_pkg::REG_INTERVAL_HI + i;
+    localparam int unsigned Rgba = dmvr_rpu_pkg::REG_INTERVAL_RGBA + i;
+    assign interval_lo[i * (D + W + 1) +: D + W + 1] = regs_q[Lo][D+W:0];
+    assign interval_hi[i * (D + W + 1) +: D + W + 1] = regs_q[Hi][D+W:0];
+    assign interval_rgba[i * RgbaW +: RgbaW]         = regs_q[Rgba][RgbaW-1:0];
+  end
+  assign mode       = regs_q[dmvr_rpu_pkg::REG_MODE];
+  assign mip        = mode[dmvr_rpu_pkg::MODE_MIP];
+  assign table_data = regs_q[dmvr_rpu_pkg::REG_TABLE_DATA];
+
+  // ---- the pipeline ----
+  logic                 smp_valid, smp_ready;
+  logic [SmpWidth-1:0]  smp_data;
+  logic                 vox_valid, vox_ready;
+  logic [VoxWidth-1:0]  vox_data;
+  logic                 int_valid, int_ready;
+  logic [IntWidth-1:0]  int_data;
+  logic                 red_valid, red_ready;
+  logic [IntWidth-1:0]  red_data;
+  logic                 cls_valid, cls_ready;
+  logic [ClsWidth-1:0]  cls_data;
+  logic                 shd_valid, shd_ready;
+  logic [ShdWidth-1:0]  shd_data;
+  logic                 cpx_valid, cpx_ready;
+  logic [CpxWidth-1:0]  cpx_data;
+  logic                 stop;
+  logic [RayBits-1:0]   stop_ray;
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic                 caster_busy;  // the frame is busy until its last pixel instead
+  /* verilator lint_on UNUSEDSIGNAL */
+  logic [31:0]          rays;
+  logic [CountBits-1:0] composited, mip_samples, discarded;
+  // Addressing's own wait counters duplicate the STALLS of its streams.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [TagBits:0]     addr_outstanding;
+  logic [31:0]          addr_wait_slot, addr_wait_req;
+  /* verilator lint_on UNUSEDSIGNAL */
+
+  dmvr_ray_caster #(
+    .RayBits(RayBits)
+  ) u_ray_caster (
+    .clk_i       (clk_i),
+    .rst_i       (rst_i),
+    .width_i     (width),
+    .height_i    (height),
+    .vol_dim_i   (vol_dim),
+    .org_00_i    (org_00),
+    .org_du_i    (org_du),
+    .org_dv_i    (org_dv),
+    .dir_00_i    (dir_00),
+    .dir_du_i    (dir_du),
+    .dir_dv_i    (dir_dv),
+    .step_scale_i(step_scale),
+    .seed_we_i   (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SEED)),
+    .seed_addr_i (table_index[$clog2(3 << (S - 2))-1:0]),
+    .seed_data_i (table_data[R:0]),
+    .start_i     (start),
+    .busy_o      (caster_busy),
+    .smp_valid_o (smp_valid),
+    .smp_ready_i (smp_ready),
+    .smp_data_o  (smp_data),
+    .stop_i      (stop),
+    .stop_ray_i  (stop_ray),
+    .skip_valid_i(1'b0),
+    .skip_ray_i  ('0),
+    .skip_count_i('0),
+    .rays_o      (rays)
+  );
+
+  dmvr_sample_address #(
+    .RayBits(RayBits),
+    .TagBits(TagBits)
+  ) u_sample_address (
+    .clk_i      (clk_i),
+    .rst_i      (rst_i),
+    .smp_valid_i(smp_valid),
+    .smp_ready_o(smp_ready),
+    .smp_data_i (smp_data),
+    .req_valid_o(req_valid_o),
+    .req_ready_i(req_ready_i),
+    .req_data_o (req_data_o),
+    .rsp_valid_i(rsp_valid_i),
+    .rsp_ready_o(rsp_ready_o),
+    .rsp_data_i (rsp_data_i),
+    .out_valid_o(vox_valid),
+    .out_ready_i(vox_ready),
+    .out_data_o (vox_data),
+    .outstanding_o(addr_outstanding),
+    .wait_slot_o  (addr_wait_slot),
+    .wait_req_o   (addr_wait_req)
+  );
+
+  dmvr_interpolate #(
+    .SideWidth(CtlWidth)
+  ) u_interpolate (
+    .clk_i      (clk_i),
+    .rst_i      (rst_i),
+    .in_valid_i (vox_valid),
+    .in_ready_o (vox_ready),
+    .in_data_i  (vox_data),
+    .out_valid_o(int_valid),
+    .out_ready_i(int_ready),
+    .out_data_o (int_data)
+  );
+
+  dmvr_mip #(
+    .PassWidth(GradW),
+    .RayBits  (RayBits),
+    .CountBits(CountBits)
+  ) u_mip (
+    .clk_i      (clk_i),
+    .rst_i      (rst_i),
+    .mip_i      (mip),
+    .in_valid_i (int_valid),
+    .in_ready_o (int_ready),
+    .in_data_i  (int_data),
+    .out_valid_o(red_valid),
+    .out_ready_i(red_ready),
+    .out_data_o (red_data),
+    .samples_o  (mip_samples)
+  );
+
+  dmvr_classify #(
+    .RayBits(RayBits)
+  ) u_classify (
+    .clk_i           (clk_i),
+    .rst_i           (rst_i),
+    .class_mode_i    (mode[dmvr_rpu_pkg::MODE_INTERVALS]),
+    .interval_count_i(regs_q[dmvr_rpu_pkg::REG_INTERVAL_COUNT][3:0]),
+    .interval_lo_i   (interval_lo),
+    .interval_hi_i   (interval_hi),
+    .interval_rgba_i (interval_rgba),
+    .tf_we_i         (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_TF)),
+    .tf_addr_i       (table_index[D-1:0]),
+    .tf_data_i       (table_data[RgbaW-1:0]),
+    .in_valid_i      (red_valid),
+    .in_ready_o      (red_ready),
+    .in_data_i       (red_data),
+    .out_valid_o     (cls_valid),
+    .out_ready_i     (cls_ready),
+    .out_data_o      (cls_data)
+  );
+
+  // MIP classifies the largest density only: no shading, no modulation (§8.7).
+  dmvr_shade #(
+    .RayBits(RayBits)
+  ) u_shade (
+    .clk_i         (clk_i),
+    .rst_i         (rst_i),
+    .shade_i       (mode[dmvr_rpu_pkg::MODE_SHADE] & ~mip),
+    .gmod_i        (mode[dmvr_rpu_pkg::MODE_GMOD] & ~mip),
+    .refl_map_i    (mode[dmvr_rpu_pkg::MODE_REFL_MAP] & ~mip),
+    .light_i       (light),
+    .half_i        (half),
+    .ka_i          (regs_q[dmvr_rpu_pkg::REG_KA][NF:0]),
+    .kd_i          (regs_q[dmvr_rpu_pkg::REG_KD][NF:0]),
+    .ks_i          (regs_q[dmvr_rpu_pkg::REG_KS][NF:0]),
+    .grad_thresh2_i(regs_q[dmvr_rpu_pkg::REG_GRAD_THRESH2]),
+    .gmod_lo_i     (regs_q[dmvr_rpu_pkg::REG_GMOD_LO][G+W+2:0]),
+    .gmod_gain_i   (regs_q[dmvr_rpu_pkg::REG_GMOD_GAIN][19:0]),
+    .gmod_shift_i  (regs_q[dmvr_rpu_pkg::REG_GMOD_SHIFT][5:0]),
+    .spec_we_i     (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SPEC)),
+    .spec_addr_i   (table_index[SP:0]),
+    .spec_data_i   (table_data[NF:0]),
+    .seed_we_i     (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SEED)),
+    .seed_addr_i   (table_index[$clog2(3 << (S - 2))-1:0]),
+    .seed_data_i   (table_data[R:0]),
+    .refl_we_i     (table_write && (table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_DIFFUSE) ||
+                                    table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_SPECULAR))),
+    .refl_sel_i    (table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_SPECULAR)),
+    .refl_addr_i   (table_index[$clog2(6 * ((1 << M) + 1) * ((1 << M) + 1))-1:0]),
+    .refl_data_i   (table_data[NF+1:0]),
+    .in_valid_i    (cls_valid),
+    .in_ready_o    (cls_ready),
+    .in_data_i     (cls_data),
+    .out_valid_o   (shd_valid),
+    .out_ready_i   (shd_ready),
+    .out_data_o    (shd_data)
+  );
+
+  dmvr_composite #(
+    .CountBits(CountBits),
+    .RayBits  (RayBits)
+  ) u_composite (
+    .clk_i        (clk_i),
+    .rst_i        (rst_i),
+    .ert_i        (regs_q[dmvr_rpu_pkg::REG_ERT][Q:0]),
+    .mip_i        (mip),
+    .in_valid_i   (shd_valid),
+    .in_ready_o   (shd_ready),
+    .in_data_i    (shd_data),
+    .pixel_valid_o(cpx_valid),
+    .pixel_ready_i(cpx_ready),
+    .pixel_data_o (cpx_data),
+    .stop_o       (stop),
+    .stop_ray_o   (stop_ray),
+    .discarded_o  (discarded),
+    .samples_o    (composited)
+  );
+
+  // ---- frame out: pixels come in raster order, one per ray ----
+  logic [25:0] pixel_index_q, frame_pixels_q;
+  logic        pix_fire;
+  logic [CountBits-1:0] terminated_q, cycles_q;
+  logic [25:0] issued_q;  // rays whose samples have all been issued
+  // The units' counters run on; a frame's count is the difference from their value at start.
+  logic [CountBits-1:0] composited_at_start_q, mip_samples_at_start_q, discarded_at_start_q;
+
+  assign pix_valid_o = cpx_valid;
+  assign cpx_ready   = pix_ready_i;
+  assign pix_data_o  = {cpx_data, pixel_index_q};
+  assign pix_fire    = pix_valid_o & pix_ready_i;
+
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      busy_q             <= 1'b0;
+      write_while_busy_q <= 1'b0;
+      bad_start_q        <= 1'b0;
+      pixel_index_q      <= '0;
+      terminated_q       <= '0;
+      cycles_q           <= '0;
+      issued_q           <= '0;
+    end else begin
+      if (start_write) bad_start_q <= ~start;
+      if (start) begin
+        busy_q             <= 1'b1;
+        write_while_busy_q <= 1'b0;
+        pixel_index_q      <= '0;
+        terminated_q       <= '0;
+        cycles_q           <= '0;
+        issued_q           <= '0;
+        frame_pixels_q     <= 26'(width) * 26'(height);
+        composited_at_start_q  <= composited;
+        mip_samples_at_start_q <= mip_samples;
+        discarded_at_start_q   <= discarded;
+      end else begin
+        if (busy_q) cycles_q <= cycles_q + CountBits'(1);
+        if (reg_we_i && busy_q && reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
+          write_while_busy_q <= 1'b1;
+        end
+        if (smp_valid && smp_ready && (smp_data[3 * PX + 1] || smp_data[3 * PX + 2])) begin
+          issued_q <= issued_q + 26'(1);
+        end
+        if (pix_fire) begin
+          pixel_index_q <= pixel_index_q + 26'(1);
+          terminated_q  <= terminated_q + CountBits'(cpx_data[CpxWidth-1]);
+          if (pixel_index_q + 26'(1) == frame_pixels_q) busy_q <= 1'b0;
+        end
+      end
+    end
+  end
+  assign busy_o = busy_q;
+
+  // ---- per stream: stall cycles (a beat waited: valid, not ready) and idle cycles (no beat
+  // offered while busy: the producer was starved or still working) ----
+  logic [dmvr_rpu_pkg::STREAMS-1:0] stalled, offered;
+  logic [CountBits-1:0] stalls_q [dmvr_rpu_pkg::STREAMS];
+  logic [CountBits-1:0] idles_q [dmvr_rpu_pkg::STREAMS];
+  assign offered[dmvr_rpu_pkg::STREAM_SAMPLE]     = smp_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_MEM_REQ]    = req_valid_o;
+  assign offered[dmvr_rpu_pkg::STREAM_VOXELS]     = vox_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_INTERP]     = int_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_REDUCED]    = red_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_CLASSIFIED] = cls_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_SHADED]     = shd_valid;
+  assign offered[dmvr_rpu_pkg::STREAM_PIXEL]      = pix_valid_o;
+  assign stalled = offered & ~{pix_ready_i, shd_ready, cls_ready, red_ready, int_ready,
+                               vox_ready, req_ready_i, smp_ready};
+  for (genvar i = 0; i < dmvr_rpu_pkg::STREAMS; i++) begin : g_stream_counters
+    always_ff @(posedge clk_i) begin
+      if (rst_i || start) begin
+        stalls_q[i] <= '0;
+        idles_q[i]  <= '0;
+      end else begin
+        if (stalled[i]) stalls_q[i] <= stalls_q[i] + CountBits'(1);
+        if (busy_q && !offered[i]) idles_q[i] <= idles_q[i] + CountBits'(1);
+      end
+    end
+  end
+
+  // ---- register read ----
+  localparam int unsigned Stalls  = dmvr_rpu_pkg::REG_STALLS;
+  localparam int unsigned Idles   = dmvr_rpu_pkg::REG_IDLES;
+  localparam int unsigned Streams = dmvr_rpu_pkg::STREAMS;
+  logic [63:0] read_value;
+  logic [CountBits-1:0] frame_composited, frame_mip_samples, frame_discarded;
+  assign frame_composited  = composited - composited_at_start_q;
+  assign frame_mip_samples = mip_samples - mip_samples_at_start_q;
+  assign frame_discarded   = discarded - discarded_at_start_q;
+  always_comb begin
+    read_value = '0;
+    if (reg_number < dmvr_rpu_pkg::REG_CYCLES &&
+        reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
+      read_value = regs_q[reg_index];
+    end
+    case (reg_number)
+      dmvr_rpu_pkg::REG_CONTROL: begin
+        read_value[dmvr_rpu_pkg::STATUS_BUSY]             = busy_q;
+        read_value[dmvr_rpu_pkg::STATUS_WRITE_WHILE_BUSY] = write_while_busy_q;
+        read_value[dmvr_rpu_pkg::STATUS_BAD_START]        = bad_start_q;
+      end
+      dmvr_rpu_pkg::REG_CYCLES:     read_value = 64'(cycles_q);
+      dmvr_rpu_pkg::REG_SAMPLES:
+        read_value = mip ? 64'(frame_mip_samples) : 64'(frame_composited);
+      dmvr_rpu_pkg::REG_RAYS:       read_value = 64'(rays);
+      dmvr_rpu_pkg::REG_TERMINATED: read_value = 64'(terminated_q);
+      dmvr_rpu_pkg::REG_DISCARDED:  read_value = 64'(frame_discarded);
+      dmvr_rpu_pkg::REG_PIXELS:     read_value = 64'(pixel_index_q);
+      dmvr_rpu_pkg::REG_ISSUED:     read_value = 64'(issued_q);
+      default: begin
+        if (reg_number >= Stalls && reg_number < Stalls + Streams) begin
+          read_value = 64'(stalls_q[reg_number - Stalls]);
+        end
+        if (reg_number >= Idles && reg_number < Idles + Streams) begin
+          read_value = 64'(idles_q[reg_number - Idles]);
+        end
+      end
+    endcase
+  end
+  always_ff @(posedge clk_i) begin
+    reg_rdata_o <= reg_addr_i[0] ? read_value[63:32] : read_value[31:0];
+  end
+
+endmodule
+
+`default_nettype wire

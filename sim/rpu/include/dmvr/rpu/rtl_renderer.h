@@ -1,0 +1,43 @@
+// The `rtl` model: a frame rendered by the verilated dmvr_rpu (hdl/raycast/dmvr_rpu.sv), driven
+// only through what the hardware exposes: the host programs the registers and tables of
+// docs/interfaces.md §8.9 from the fixed model's set-up (make_frame_registers, the voxel words of
+// prepare_fixed_volume), an ideal memory (dmvr/harness/ideal_memory.h) answers the memory port,
+// and the frame-out stream fills the image. Counts come from the RPU's counter registers.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "dmvr/formats.h"
+#include "dmvr/render_frame.h"
+#include "dmvr/scene.h"
+#include "dmvr/volume.h"
+
+namespace dmvr::rpu {
+
+struct RtlOptions {
+  std::string config = "default";  // must be one of rtl_configs(); `formats` must be its widths
+  unsigned memory_latency = 8;     // ideal memory: cycles from request to response, >= 1
+  bool memory_reorder = false;     // ideal memory: responses in random order
+  std::uint64_t seed = 1;          // reordering and the RTL's random initial values
+  // FST trace: of the cycles [trace_start, trace_end), or, with trace_pixel_x >= 0, of the
+  // cycles from the caster's start of that pixel's ray to its pixel out (found by a first,
+  // untraced run of the same frame: the simulation is deterministic).
+  std::string trace_file;
+  std::uint64_t trace_start = 0;
+  std::uint64_t trace_end = std::numeric_limits<std::uint64_t>::max();
+  int trace_pixel_x = -1, trace_pixel_y = -1;
+};
+
+// The configurations verilated into this build (DMVR_RTL_CONFIGS).
+const std::vector<std::string>& rtl_configs();
+
+// Throws dmvr::Error for a configuration that is not built, a trace pixel outside the image,
+// and when the RTL fails (an assertion, or no pixel for a long time: the watchdog names the
+// cycle).
+RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats& formats,
+                        const RtlOptions& options, const Progress& progress = {});
+
+}  // namespace dmvr::rpu

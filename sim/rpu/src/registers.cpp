@@ -1,0 +1,68 @@
+#include "dmvr/rpu/registers.h"
+
+#include <cstddef>
+
+namespace dmvr::rpu {
+
+std::uint64_t pack_rgba(const TfEntry& e, const Formats& f) {
+  const unsigned cw = static_cast<unsigned>(f.color_bits) + 1;
+  return static_cast<std::uint64_t>(e.r) | static_cast<std::uint64_t>(e.g) << cw |
+         static_cast<std::uint64_t>(e.b) << (2 * cw) | static_cast<std::uint64_t>(e.a) << (3 * cw);
+}
+
+std::vector<RegisterWrite> frame_program(const FrameRegisters& regs) {
+  const Formats& f = regs.formats;
+  std::vector<RegisterWrite> out;
+  const auto put = [&out](unsigned index, std::int64_t value) {
+    out.push_back({index, static_cast<std::uint64_t>(value)});
+  };
+  const auto put3 = [&put](unsigned index, const Vec3i& v) {
+    for (unsigned a = 0; a < 3; ++a) put(index + a, v[a]);
+  };
+  put(REG_WIDTH, regs.width);
+  put(REG_HEIGHT, regs.height);
+  put3(REG_VOL_DIM, regs.vol_dim);
+  put3(REG_ORG_00, regs.org_00);
+  put3(REG_ORG_DU, regs.org_du);
+  put3(REG_ORG_DV, regs.org_dv);
+  put3(REG_DIR_00, regs.dir_00);
+  put3(REG_DIR_DU, regs.dir_du);
+  put3(REG_DIR_DV, regs.dir_dv);
+  put3(REG_STEP_SCALE, regs.step_scale);
+  put(REG_ERT, regs.ert);
+  put(REG_MODE, std::int64_t{regs.mip} << MODE_MIP | std::int64_t{regs.shade} << MODE_SHADE |
+                    std::int64_t{regs.intervals} << MODE_INTERVALS |
+                    std::int64_t{regs.gmod} << MODE_GMOD |
+                    std::int64_t{regs.refl_map} << MODE_REFL_MAP);
+  put3(REG_LIGHT, regs.light);
+  put3(REG_HALF, regs.half);
+  put(REG_KA, regs.ka);
+  put(REG_KD, regs.kd);
+  put(REG_KS, regs.ks);
+  put(REG_GRAD_THRESH2, regs.grad_thresh2);
+  put(REG_GMOD_LO, regs.gmod_lo);
+  put(REG_GMOD_GAIN, regs.gmod_gain);
+  put(REG_GMOD_SHIFT, regs.gmod_shift);
+  put(REG_INTERVAL_COUNT, regs.interval_count);
+  for (unsigned i = 0; i < regs.interval.size(); ++i) {
+    put(REG_INTERVAL_LO + i, regs.interval[i].lo);
+    put(REG_INTERVAL_HI + i, regs.interval[i].hi);
+    out.push_back({REG_INTERVAL_RGBA + i, pack_rgba(regs.interval[i].rgba, f)});
+  }
+  const auto table = [&](unsigned number, std::size_t index, std::uint64_t value) {
+    out.push_back({REG_TABLE_DATA, value});
+    out.push_back({REG_TABLE_WRITE, static_cast<std::uint64_t>(index) | number << 24});
+  };
+  for (std::size_t j = 0; j < regs.tf.size(); ++j) table(TABLE_TF, j, pack_rgba(regs.tf[j], f));
+  for (std::size_t j = 0; j < regs.spec.size(); ++j)
+    table(TABLE_SPEC, j, static_cast<std::uint64_t>(regs.spec[j]));
+  for (std::size_t j = 0; j < regs.rsqrt_seed.size(); ++j)
+    table(TABLE_SEED, j, static_cast<std::uint64_t>(regs.rsqrt_seed[j]));
+  for (std::size_t j = 0; j < regs.refl_diffuse.size(); ++j)
+    table(TABLE_REFL_DIFFUSE, j, static_cast<std::uint64_t>(regs.refl_diffuse[j]));
+  for (std::size_t j = 0; j < regs.refl_specular.size(); ++j)
+    table(TABLE_REFL_SPECULAR, j, static_cast<std::uint64_t>(regs.refl_specular[j]));
+  return out;
+}
+
+}  // namespace dmvr::rpu
