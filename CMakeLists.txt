@@ -25,9 +25,11 @@ include(GoogleTest)
 include(cmake/DmvrVerilate.cmake)
 include(cmake/DmvrConfigs.cmake)
 
-# The ray processing unit's HDL (after the configuration's dmvr_fixed_pkg): its register map,
-# the stream primitives it uses, and every module of hdl/raycast; dmvr_rpu is the top.
-file(GLOB DMVR_RPU_MODULES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/hdl/raycast/*.sv)
+# The ray processing unit's HDL, relative to the source tree (after the configuration's
+# dmvr_fixed_pkg): its register map, the stream primitives it uses, and every module of
+# hdl/raycast; dmvr_rpu is the top.
+file(GLOB DMVR_RPU_MODULES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/hdl/raycast/*.sv)
 list(SORT DMVR_RPU_MODULES)
 set(DMVR_RPU_HDL hdl/pkg/dmvr_rpu_pkg.sv hdl/common/dmvr_skid_buffer.sv hdl/common/dmvr_fifo_sync.sv
   ${DMVR_RPU_MODULES})

@@ -221,8 +221,9 @@ endfunction()
 
 # dmvr_add_wave_check(<name> SAVE <file.gtkw> COMMAND <command>...)
 #   ctest test waves_<name> (label "waves"): runs COMMAND with DMVR_TRACE set to a fresh FST file
-#   (unit tests trace through it; the dmvr program takes --trace <file> where COMMAND says
-#   @TRACE@), then sim/waves/check_gtkw.py: every signal SAVE shows must be in that trace.
+#   and DMVR_TRACE_END=2000 (unit tests trace through them; the dmvr program takes --trace
+#   <file> where COMMAND says @TRACE@), then sim/waves/check_gtkw.py: every signal SAVE shows
+#   must be in that trace.
 find_program(DMVR_FST2VCD fst2vcd)
 find_package(Python3 COMPONENTS Interpreter)
 function(dmvr_add_wave_check name)
@@ -234,7 +235,7 @@ function(dmvr_add_wave_check name)
   set(trace ${CMAKE_CURRENT_BINARY_DIR}/waves_${name}.fst)
   string(REPLACE "@TRACE@" "${trace}" command "${wc_COMMAND}")
   add_test(NAME waves_${name}
-    COMMAND ${CMAKE_COMMAND} -E env DMVR_TRACE=${trace} ${CMAKE_COMMAND}
+    COMMAND ${CMAKE_COMMAND} -E env DMVR_TRACE=${trace} DMVR_TRACE_END=2000 ${CMAKE_COMMAND}
             -DTRACE=${trace} -DSAVE=${CMAKE_SOURCE_DIR}/${wc_SAVE}
             -DPYTHON=${Python3_EXECUTABLE} -DCHECK=${CMAKE_SOURCE_DIR}/sim/waves/check_gtkw.py
             "-DCOMMAND=${command}" -P ${CMAKE_SOURCE_DIR}/sim/waves/wave_check.cmake)

@@ -22,10 +22,7 @@ dmvr_add_synth(dmvr_fifo_async TOP dmvr_fifo_async
 # dmvr_rpu, the ray processing unit: lint in every configuration (the smallest, narrow, and the
 # largest, wide, among them; lint_hdl covers the default package), and synthesis for both
 # families at the default widths.
-set(rpu_hdl_abs)
-foreach(f IN LISTS DMVR_RPU_HDL)
-  list(APPEND rpu_hdl_abs ${CMAKE_SOURCE_DIR}/${f})
-endforeach()
+list(TRANSFORM DMVR_RPU_HDL PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE rpu_hdl_abs)
 foreach(config IN LISTS DMVR_CONFIGS)
   dmvr_config_package(${config} rpu_lint_pkg)
   add_test(NAME lint_rpu_${config}
@@ -34,3 +31,6 @@ foreach(config IN LISTS DMVR_CONFIGS)
   set_tests_properties(lint_rpu_${config} PROPERTIES TIMEOUT 300 LABELS lint)
 endforeach()
 dmvr_add_synth(dmvr_rpu TOP dmvr_rpu SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${DMVR_RPU_HDL})
+# The longest tests (Virtex synthesis of the whole RPU takes minutes): ctest starts them first,
+# so they overlap the rest of the suite.
+set_tests_properties(synth_xcv_dmvr_rpu synth_xc7_dmvr_rpu PROPERTIES COST 10000)

@@ -34,5 +34,6 @@ dmvr_add_unit_test(dmvr_ray_caster LIBRARIES dmvr_rtl_caster DEFINITIONS ${caste
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_ray_caster.cpp TIMEOUT 600)
 target_include_directories(test_dmvr_ray_caster PRIVATE ${caster_gen}
   ${CMAKE_SOURCE_DIR}/tests/unit)
+set(wave_test_dmvr_ray_caster Sweep/CasterPoint.Scenes/rtl_default)
 dmvr_add_synth(dmvr_ray_caster TOP dmvr_ray_caster
   SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})
