@@ -103,7 +103,20 @@ int run_synth(const SynthArgs& args) {
     const std::string log = (dir / "yosys.log").string();
     throw Error("synth: yosys failed; its log is " + log);
   }
-  const json report = json::parse(std::ifstream(stat));
+  // Yosys 0.23 writes `stat -json` of a hierarchy malformed after the "modules" object (the
+  // text summary spills into it), so only that object is parsed: up to its matching brace.
+  std::stringstream text;
+  text << std::ifstream(stat).rdbuf();
+  const std::string raw = text.str();
+  const std::size_t key = raw.find("\"modules\"");
+  std::size_t end = raw.find('{', key);
+  for (int depth = 0; end < raw.size(); ++end) {
+    depth += raw[end] == '{' ? 1 : raw[end] == '}' ? -1 : 0;
+    if (depth == 0) break;
+  }
+  if (key == std::string::npos || end >= raw.size())
+    throw Error("synth: no module statistics in " + stat.string());
+  const json report = json::parse("{" + raw.substr(key, end - key + 1) + "}");
   fs::remove_all(dir);
 
   // Each module's own primitives and its submodules, then totals by recursion.
