@@ -120,14 +120,13 @@ std::pair<std::uint64_t, std::uint64_t> parse_pair(const std::string& text, char
                                                    const std::string& what) {
   const std::size_t at = text.find(sep);
   const auto number = [&](const std::string& part) {
-    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos ||
-        part.size() > 18)
+    if (at == std::string::npos || part.empty() || part.size() > 18 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
       throw dmvr::Error(what + " '" + text + "': expected two non-negative integers separated by '" +
                         sep + "'");
     return std::stoull(part);
   };
-  if (at == std::string::npos) number("");
-  return {number(text.substr(0, at)), number(text.substr(at + 1))};
+  return {number(text.substr(0, at)), number(at == std::string::npos ? "" : text.substr(at + 1))};
 }
 
 // The rtl model's options; RTL options given without the rtl model are an error.
