@@ -9,6 +9,7 @@
 #                                  configuration (Vdmvr_fifo_sync_w8_d2)
 #     [PARAMS <Name>=<value>...]   top-level parameter overrides (-G for RTL, chparam for Yosys)
 #     [TRACE]                      compile FST tracing into this model (--trace-fst)
+#     [THREADS <n>]                Verilator threads of this model (--threads), default 1
 #     [NETLIST <family>]           verilate the Yosys synth_xilinx netlist of SOURCES for
 #                                  <family> (xc7) with Yosys's cells_sim.v, instead of the RTL:
 #                                  same ports, so the same test drives it. Written at build
@@ -103,7 +104,8 @@ function(_dmvr_yosys_script script)
 endfunction()
 
 function(dmvr_verilate library)
-  cmake_parse_arguments(dv "TRACE" "TOP;PREFIX;NETLIST" "SOURCES;PARAMS;VERILATOR_ARGS" ${ARGN})
+  cmake_parse_arguments(dv "TRACE" "TOP;PREFIX;NETLIST;THREADS" "SOURCES;PARAMS;VERILATOR_ARGS"
+    ${ARGN})
   if(NOT dv_TOP OR NOT dv_SOURCES)
     message(FATAL_ERROR "dmvr_verilate(${library}): TOP and SOURCES are required")
   endif()
@@ -157,6 +159,9 @@ function(dmvr_verilate library)
   set(trace_opt)
   if(dv_TRACE)
     set(trace_opt TRACE_FST)
+  endif()
+  if(dv_THREADS AND dv_THREADS GREATER 1)
+    list(APPEND trace_opt THREADS ${dv_THREADS})
   endif()
   # The runtime's sources are shared by the library's models: set their flags once.
   get_target_property(runtime_flags_set ${library} DMVR_RUNTIME_FLAGS_SET)

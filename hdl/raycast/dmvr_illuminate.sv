@@ -1,19 +1,24 @@
 // dmvr_illuminate: Phong illumination of the classified colour by the surface normal, with the
-// per-frame LIGHT and HALF vectors, KA, KD, KS and the specular power table SPEC.
+// per-frame LIGHT and HALF vectors, KA, KD, KS and the specular power table SPEC; or, in the
+// reflectance-map variant, by the two lighting factors dmvr_reflectance_map looked up.
 //   Latency   : 4 cycles in -> out (dot products | N.L, N.H and the SPEC read | specular
 //               interpolation and diffuse factor | colour into the output register), one beat
 //               per cycle
-//   Interfaces: in_* TF colour, g2, normal and side band (valid/ready), out_* sample colour and
-//               side band (valid/ready), frame registers, spec_* host write port of SPEC
-//   Model     : cpp_model/include/dmvr/fixed/illuminate.h  dmvr::illuminate()   (bit-exact)
+//   Interfaces: in_* TF colour, g2, normal, factors and side band (valid/ready), out_* sample
+//               colour and side band (valid/ready), frame registers, spec_* host write port
+//               of SPEC
+//   Model     : cpp_model/include/dmvr/fixed/illuminate.h  dmvr::illuminate(), and with
+//               REFL_MAP dmvr::light_colour() as dmvr::illuminate_mapped() uses it (bit-exact)
 //   Test      : tests/unit/raycast/test_dmvr_illuminate.cpp
 // Purpose: docs/interfaces.md §8.6 with C = COLOR_BITS, G = GRADIENT_BITS, W = WEIGHT_BITS,
 //   NF = NORMAL_FRAC, P = SPEC_INDEX_BITS.
 //   in_data_i, LSB first: colour[3 x (C+1)] (r, g, b, the TF colour u(C+1).C), g2[2(G+W)]
-//   (Σ g_i², unsigned, 2W fraction bits), n[3 x (NF+2)] (x, y, z, s(NF+2).NF), then the side
-//   band [SideWidth] (passed through unchanged).
+//   (Σ g_i², unsigned, 2W fraction bits), n[3 x (NF+2)] (x, y, z, s(NF+2).NF), the map's
+//   factors diffuse[NF+2] (u(NF+2).NF) and specular[NF+1] (u(NF+1).NF; both don't care
+//   without REFL_MAP), then the side band [SideWidth] (passed through unchanged).
 //   out_data_o, LSB first: colour[3 x (C+1)] (the sample colour), side band.
-//   Frame registers (constant during a frame): shade_i (SHADE), light_i, half_i (3 x s(NF+2).NF
+//   Frame registers (constant during a frame): shade_i (SHADE), refl_map_i (REFL_MAP: the
+//   factors instead of the normal; the normal is then don't care), light_i, half_i (3 x s(NF+2).NF
 //   each, x LSB first), ka_i, kd_i, ks_i (u(NF+1).NF), grad_thresh2_i (GRAD_THRESH2 u64).
 //   SPEC[2^P + 1] (u(NF+1).NF): written by spec_we_i / spec_addr_i [P+1] / spec_data_i [NF+1]
 //   (one entry per edge, addresses above 2^P ignored), between frames.
@@ -23,7 +28,9 @@
 //   spec = SPEC[i] + asr_rnd((SPEC[i+1] - SPEC[i])·f, NF-P) (f = 0 at i = 2^P), computed
 //   unsigned as asr_rnd(SPEC[i]·(2^(NF-P) - f) + SPEC[i+1]·f, NF-P) (the same value: SPEC[i] is
 //   a multiple of 2^(NF-P) there); per channel min(2^C, asr_rnd(c·(KA + asr_rnd(KD·ndl, NF)),
-//   NF) + asr_rnd(KS·spec, 2NF - C)). Every input value of its format gives the model's result
+//   NF) + asr_rnd(KS·spec, 2NF - C)). REFL_MAP (not ambient): diffuse and specular replace
+//   KA + asr_rnd(KD·ndl, NF) and spec, and 2^NF replaces KS (light_colour(c, diffuse,
+//   specular·2^NF)). Every input value of its format gives the model's result
 //   (the intermediate widths hold the full ranges, not only those of unit vectors).
 // SPEC is two banks, even and odd entries, so that SPEC[i] and SPEC[i+1] are read in one cycle
 //   from one read port each (distributed RAM: Yosys 0.23 has no RAMB18E1 simulation model).
@@ -41,13 +48,15 @@ module dmvr_illuminate #(
   localparam int unsigned P         = dmvr_fixed_pkg::SPEC_INDEX_BITS,
   localparam int unsigned G2W       = 2 * (G + W),
   localparam int unsigned VecW      = 3 * (NF + 2),
-  localparam int unsigned InWidth   = 3 * (C + 1) + G2W + VecW + SideWidth,
+  localparam int unsigned FacW      = (NF + 2) + (NF + 1),
+  localparam int unsigned InWidth   = 3 * (C + 1) + G2W + VecW + FacW + SideWidth,
   localparam int unsigned OutWidth  = 3 * (C + 1) + SideWidth
 ) (
   input  logic                clk_i,
   input  logic                rst_i,
 
   input  logic                shade_i,
+  input  logic                refl_map_i,
   input  logic [VecW-1:0]     light_i,
   input  logic [VecW-1:0]     half_i,
   input  logic [NF:0]         ka_i,
@@ -81,7 +90,8 @@ module dmvr_illuminate #(
   localparam int unsigned ColW   = 3 * (C + 1);
   localparam int unsigned G2Off  = ColW;
   localparam int unsigned NOff   = G2Off + G2W;
-  localparam int unsigned SideOff = NOff + VecW;
+  localparam int unsigned FacOff = NOff + VecW;
+  localparam int unsigned SideOff = FacOff + FacW;
   localparam int unsigned VW     = NF + 2;           // a vector component
   localparam int unsigned DPW    = 2 * VW;           // a component product
   localparam int unsigned DotW   = DPW + 2;          // the sum of three
@@ -123,6 +133,7 @@ module dmvr_illuminate #(
   logic [3*DPW-1:0]    s1_pl_q, s1_ph_q;
   logic                s1_valid_q, s1_amb_q;
   logic [ColW-1:0]     s1_col_q;
+  logic [FacW-1:0]     s1_fac_q;
   logic [SideWidth-1:0] s1_side_q;
   logic [G2W-1:0]      in_g2;
   logic                amb_d;
@@ -174,6 +185,7 @@ module dmvr_illuminate #(
   logic [NdlW-1:0]      s2_ndl_q;
   logic [NF:0]          s2_even_q, s2_odd_q;
   logic [ColW-1:0]      s2_col_q;
+  logic [FacW-1:0]      s2_fac_q;
   logic [SideWidth-1:0] s2_side_q;
 
   // ---- stage 3: spec, diffuse ----
@@ -203,7 +215,19 @@ module dmvr_illuminate #(
   logic [KdW-1:0]  kd_ndl;
   logic [DifW-1:0] dif_d;
   assign kd_ndl = KdW'(kd_i) * KdW'(s2_ndl_q) + RndKd;
-  assign dif_d  = s2_amb_q ? DifW'(ka_i) : DifW'(ka_i) + DifW'(kd_ndl[KdW-1:NF]);
+  // The map's factors: diffuse at [0 +: NF+2], specular above.
+  logic [NF+1:0] map_dif;
+  logic [NF:0]   map_spec;
+  assign {map_spec, map_dif} = s2_fac_q;
+  always_comb begin
+    if (s2_amb_q) begin
+      dif_d = DifW'(ka_i);
+    end else if (refl_map_i) begin
+      dif_d = DifW'(map_dif);
+    end else begin
+      dif_d = DifW'(ka_i) + DifW'(kd_ndl[KdW-1:NF]);
+    end
+  end
 
   logic unused_kd;
   assign unused_kd = ^kd_ndl[NF-1:0];
@@ -215,9 +239,12 @@ module dmvr_illuminate #(
   logic [SideWidth-1:0] s3_side_q;
 
   // ---- stage 4: the colour, into the output skid buffer ----
+  localparam logic [NF:0] KsOne = (NF + 1)'(1) << NF;
+  logic [NF:0]     ks;
   logic [KsW-1:0]  ks_spec;
   logic [SpcW-1:0] spec_c;
-  assign ks_spec = KsW'(ks_i) * KsW'(s3_spec_q);
+  assign ks      = refl_map_i ? KsOne : ks_i;
+  assign ks_spec = KsW'(ks) * KsW'(s3_spec_q);
   if (2 * NF == C) begin : g_spec_exact
     assign spec_c = s3_amb_q ? '0 : SpcW'(ks_spec);
   end else begin : g_spec_rnd
@@ -263,6 +290,7 @@ module dmvr_illuminate #(
     if (en) begin
       s1_amb_q  <= amb_d;
       s1_col_q  <= in_data_i[0 +: ColW];
+      s1_fac_q  <= in_data_i[FacOff +: FacW];
       s1_side_q <= in_data_i[SideOff +: SideWidth];
 
       s2_amb_q  <= s1_amb_q;
@@ -272,10 +300,11 @@ module dmvr_illuminate #(
       s2_even_q <= spec_even[even_addr];
       s2_odd_q  <= spec_odd[odd_addr];
       s2_col_q  <= s1_col_q;
+      s2_fac_q  <= s1_fac_q;
       s2_side_q <= s1_side_q;
 
       s3_amb_q  <= s2_amb_q;
-      s3_spec_q <= spec_d;
+      s3_spec_q <= refl_map_i ? map_spec : spec_d;
       s3_dif_q  <= dif_d;
       s3_col_q  <= s2_col_q;
       s3_side_q <= s2_side_q;

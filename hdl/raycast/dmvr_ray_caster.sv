@@ -11,7 +11,8 @@
 // Purpose: docs/interfaces.md §8.2 (F = POS_FRAC, U = DIR_FRAC, R = RSQRT_FRAC; P = POS_INT + F,
 //   PX = DIM_BITS + F, DW = U + 3).
 // Ports:
-//   width_i, height_i [13]: 1..8191 pixels. vol_dim_i [3 × (DIM_BITS+1)]: n_x, n_y, n_z.
+//   width_i, height_i [13]: 1..8191 pixels. vol_dim_i [3 × (DIM_BITS+1)]: n_x, n_y, n_z
+//   (registered: a change applies from the next cycle).
 //   org_00_i, org_du_i, org_dv_i [3 × P] s(P).F; dir_00_i, dir_du_i, dir_dv_i [3 × DW] s(DW).U;
 //   step_scale_i [3 × (F+5)] u(F+5).F. Every vector LSB first (x, y, z). The host keeps every
 //   pixel's origin in s(P) and direction in s(DW) (they are affine in px, py: the four corner
@@ -192,6 +193,15 @@ module dmvr_ray_caster #(
   logic                miss_d;
   logic [3*PX-1:0]     step2c_d;
 
+  // VOL_DIM registered (a frame register, constant during a frame and first used at StNum), so
+  // that every operand of the clipping adders and compares below comes from a flop: fed from
+  // the port, the verilated xc7 netlist settled `o_e <= lim_e` on a wrong value after
+  // vol_dim_i changed, a frame's first ray then missed (docs/rtl.md, known defects).
+  logic [3*NB-1:0] vol_dim_q;
+  always_ff @(posedge clk_i) begin
+    vol_dim_q <= vol_dim_i;
+  end
+
   always_comb begin
     q_d = '0;
     for (int a = 0; a < 3; a++) begin
@@ -221,7 +231,7 @@ module dmvr_ray_caster #(
     // Clipping numerators (signed, P+1 bits): lo = s > 0 ? -o : o - lim, hi = lo + lim.
     logic signed [P:0] o_e, lim_e, lo_e, hi_e;
     assign o_e   = {org_q[a*P+P-1], org_q[a*P +: P]};
-    assign lim_e = (P+1)'({vol_dim_i[a*NB +: NB] - NB'(1)}) <<< F;
+    assign lim_e = (P+1)'({vol_dim_q[a*NB +: NB] - NB'(1)}) <<< F;
     assign lo_e  = sneg_q[a] ? (o_e - lim_e) : -o_e;
     assign hi_e  = lo_e + lim_e;
     assign nlo_d[a*P +: P] = lo_e[P-1:0];

@@ -37,7 +37,6 @@ module dmvr_rpu #(
   localparam int unsigned S   = dmvr_fixed_pkg::RSQRT_SEED_BITS,
   localparam int unsigned NF  = dmvr_fixed_pkg::NORMAL_FRAC,
   localparam int unsigned SP  = dmvr_fixed_pkg::SPEC_INDEX_BITS,
-  localparam int unsigned M   = dmvr_fixed_pkg::REFL_FACE_BITS,
   localparam int unsigned RAB = dmvr_rpu_pkg::REG_ADDR_BITS,
   localparam int unsigned ReqWidth = TagBits + 3 * NB + 4,
   localparam int unsigned RspWidth = TagBits + 8 * 32,
@@ -77,7 +76,36 @@ module dmvr_rpu #(
   localparam int unsigned CpxWidth  = 3 * 8 + 1;  // dmvr_composite's pixel beat
 
   // ---- register file ----
-  logic [63:0] regs_q [dmvr_rpu_pkg::NUM_REGS];
+  // Each frame register keeps the bits its unit takes (reads give those, zero above; 0 after a
+  // reset); CONTROL, TABLE_WRITE (actions), the unmapped ones and the counters keep none here.
+  localparam int unsigned TableW = RgbaW > R + 1 ? (RgbaW > NF + 2 ? RgbaW : NF + 2)
+                                                 : (R + 1 > NF + 2 ? R + 1 : NF + 2);
+  function automatic int unsigned stored_bits(int unsigned r);
+    stored_bits = 0;
+    if (r == dmvr_rpu_pkg::REG_WIDTH || r == dmvr_rpu_pkg::REG_HEIGHT) stored_bits = 13;
+    if (r >= dmvr_rpu_pkg::REG_VOL_DIM && r < dmvr_rpu_pkg::REG_ORG_00) stored_bits = NB + 1;
+    if (r >= dmvr_rpu_pkg::REG_ORG_00 && r < dmvr_rpu_pkg::REG_DIR_00) stored_bits = P;
+    if (r >= dmvr_rpu_pkg::REG_DIR_00 && r < dmvr_rpu_pkg::REG_STEP_SCALE) stored_bits = DW;
+    if (r >= dmvr_rpu_pkg::REG_STEP_SCALE && r < dmvr_rpu_pkg::REG_ERT) stored_bits = F + 5;
+    if (r == dmvr_rpu_pkg::REG_ERT) stored_bits = Q + 1;
+    if (r == dmvr_rpu_pkg::REG_MODE) stored_bits = dmvr_rpu_pkg::MODE_REFL_MAP + 1;
+    if (r >= dmvr_rpu_pkg::REG_LIGHT && r < dmvr_rpu_pkg::REG_KA) stored_bits = NF + 2;
+    if (r >= dmvr_rpu_pkg::REG_KA && r < dmvr_rpu_pkg::REG_GRAD_THRESH2) stored_bits = NF + 1;
+    if (r == dmvr_rpu_pkg::REG_GRAD_THRESH2) stored_bits = 64;
+    if (r == dmvr_rpu_pkg::REG_GMOD_LO) stored_bits = G + W + 3;
+    if (r == dmvr_rpu_pkg::REG_GMOD_GAIN) stored_bits = 20;
+    if (r == dmvr_rpu_pkg::REG_GMOD_SHIFT) stored_bits = 6;
+    if (r == dmvr_rpu_pkg::REG_INTERVAL_COUNT) stored_bits = 4;
+    if (r >= dmvr_rpu_pkg::REG_INTERVAL_LO && r < dmvr_rpu_pkg::REG_INTERVAL_RGBA) begin
+      stored_bits = D + W + 1;
+    end
+    if (r >= dmvr_rpu_pkg::REG_INTERVAL_RGBA && r < dmvr_rpu_pkg::REG_TABLE_DATA) begin
+      stored_bits = RgbaW;
+    end
+    if (r == dmvr_rpu_pkg::REG_TABLE_DATA) stored_bits = TableW;
+  endfunction
+
+  logic [63:0] regs_q [dmvr_rpu_pkg::REG_CYCLES];  // zero above each register's bits
   logic        busy_q, write_while_busy_q, bad_start_q, start;
   logic [RAB-2:0] reg_index;
   logic [31:0] reg_number;
@@ -101,11 +129,22 @@ module dmvr_rpu #(
   assign table_index = reg_wdata_i[23:0];
   assign table_number = reg_wdata_i[27:24];
 
-  always_ff @(posedge clk_i) begin
-    if (reg_we_i && !busy_q && reg_number < dmvr_rpu_pkg::REG_CYCLES &&
-        reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
-      if (reg_addr_i[0]) regs_q[reg_index][63:32] <= reg_wdata_i;
-      else regs_q[reg_index][31:0] <= reg_wdata_i;
+  for (genvar r = 0; r < dmvr_rpu_pkg::REG_CYCLES; r++) begin : g_reg
+    localparam int unsigned Bits = stored_bits(r);
+    if (Bits == 0) begin : g_none
+      assign regs_q[r] = '0;
+    end else begin : g_stored
+      logic [Bits-1:0] q;
+      logic [63:0]     stored, next;  // a word written, the other kept
+      assign stored = 64'(q);
+      assign next   = reg_addr_i[0] ? {reg_wdata_i, stored[31:0]} : {stored[63:32], reg_wdata_i};
+      always_ff @(posedge clk_i) begin
+        if (rst_i) q <= '0;
+        else if (reg_we_i && !busy_q && reg_number == r) q <= next[Bits-1:0];
+      end
+      assign regs_q[r] = stored;
+      logic unused_next;
+      assign unused_next = ^next;  // the bits above Bits
     end
   end
 
@@ -307,7 +346,7 @@ module dmvr_rpu #(
     .refl_we_i     (table_write && (table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_DIFFUSE) ||
                                     table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_SPECULAR))),
     .refl_sel_i    (table_number == 4'(dmvr_rpu_pkg::TABLE_REFL_SPECULAR)),
-    .refl_addr_i   (table_index[$clog2(6 * ((1 << M) + 1) * ((1 << M) + 1))-1:0]),
+    .refl_addr_i   (table_index[20:0]),
     .refl_data_i   (table_data[NF+1:0]),
     .in_valid_i    (cls_valid),
     .in_ready_o    (cls_ready),
@@ -428,10 +467,7 @@ module dmvr_rpu #(
   assign frame_discarded   = discarded - discarded_at_start_q;
   always_comb begin
     read_value = '0;
-    if (reg_number < dmvr_rpu_pkg::REG_CYCLES &&
-        reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
-      read_value = regs_q[reg_index];
-    end
+    if (reg_number < dmvr_rpu_pkg::REG_CYCLES) read_value = regs_q[reg_index];
     case (reg_number)
       dmvr_rpu_pkg::REG_CONTROL: begin
         read_value[dmvr_rpu_pkg::STATUS_BUSY]             = busy_q;

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -37,12 +38,22 @@ struct Resources {
 
 bool starts(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
+// LUTs a distributed-RAM or shift-register primitive occupies (0: not one): a LUT4 per 16x1 port
+// on Virtex-E, a LUT6 per 64x1 (or 32x2) port on 7-series.
+long lut_ram_luts(const std::string& type) {
+  static const std::pair<const char*, long> kLuts[] = {
+      {"RAM16X1S", 1}, {"RAM16X1D", 2}, {"RAM32X1S", 2}, {"RAM32X1D", 2}, {"RAM32M", 4},
+      {"RAM64M", 4},   {"RAM64X1S", 1}, {"RAM64X1D", 2}, {"RAM128X1S", 2}, {"RAM128X1D", 4},
+      {"RAM256X1S", 4}, {"SRL16", 1},   {"SRLC16", 1},   {"SRLC32", 1}};
+  for (const auto& [name, luts] : kLuts)
+    if (starts(type, name)) return luts;
+  return 0;
+}
+
 // A Xilinx primitive's contribution (carry chains, muxes and inverters are not counted).
 void count_primitive(const std::string& type, long n, Resources& r) {
   if (starts(type, "LUT")) r.luts += n;
-  else if (starts(type, "RAM32") || starts(type, "RAM64") || starts(type, "RAM128") ||
-           starts(type, "RAM256") || starts(type, "SRL"))
-    r.lut_ram += n;
+  else if (const long luts = lut_ram_luts(type); luts > 0) r.lut_ram += luts * n;
   else if (starts(type, "FD")) r.ffs += n;
   else if (starts(type, "RAMB36")) r.bram += 2 * n;  // counted in 18 Kbit halves on xc7
   else if (starts(type, "RAMB")) r.bram += n;        // RAMB18E1, or Virtex's 4 Kbit RAMB4
@@ -163,7 +174,7 @@ int run_synth(const SynthArgs& args) {
   row("total", all);
   json out = {{"family", args.family}, {"config", args.config}, {"units", rows}};
   if (xcv) {
-    // XCV2000E: 38,400 LUT4 and 160 RAMB4 (4 Kbit) block RAMs; LUT RAM takes LUTs too.
+    // XCV2000E: 38,400 LUT4 and 160 RAMB4 (4 Kbit) block RAMs; LUTs as RAM count too.
     const bool fits = all.luts + all.lut_ram <= 38400 && all.bram <= 160;
     std::printf("XCV2000E (38,400 LUT4, 160 block RAMs): %ld LUT4 with LUT RAM (%.0f %%), %ld "
                 "block RAMs: %s\n",

@@ -3,6 +3,9 @@
 # it through its registers, memory port and frame out.
 set(DMVR_RTL_CONFIGS default narrow CACHE STRING
   "configurations (of DMVR_CONFIG_DIR) verilated for dmvr render --model rtl")
+# DMVR_RTL_THREADS > 1 gives the models Verilator threads: a build of its own, for
+# dmvr_bench_rtl (tests/bench/bench_rtl.cpp).
+set(DMVR_RTL_THREADS 1 CACHE STRING "Verilator threads of the dmvr_rpu models")
 set(DMVR_RPU_TAG_BITS 4)
 
 set(rpu_includes "")
@@ -13,7 +16,8 @@ foreach(config IN LISTS DMVR_RTL_CONFIGS)
   endif()
   dmvr_config_package(${config} rpu_pkg)
   dmvr_verilate(dmvr_rtl_rpu TOP dmvr_rpu PREFIX Vdmvr_rpu_${config} TRACE
-    PARAMS TagBits=${DMVR_RPU_TAG_BITS} SOURCES ${rpu_pkg} ${DMVR_RPU_HDL})
+    THREADS ${DMVR_RTL_THREADS} PARAMS TagBits=${DMVR_RPU_TAG_BITS}
+    SOURCES ${rpu_pkg} ${DMVR_RPU_HDL})
   string(APPEND rpu_includes "#include \"Vdmvr_rpu_${config}.h\"\n")
   string(APPEND rpu_includes "#include \"Vdmvr_rpu_${config}_dmvr_fixed_pkg.h\"\n")
   string(APPEND rpu_includes "#include \"Vdmvr_rpu_${config}_dmvr_rpu_pkg.h\"\n")

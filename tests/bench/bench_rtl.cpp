@@ -1,6 +1,8 @@
 // Speed of the verilated dmvr_rpu (the rtl model) beside the fixed model, on headsq at 128x128
 // and 256x256, one thread each:
 //   build/bin/dmvr_bench_rtl [--benchmark_filter=rtl]
+// The rtl model with Verilator threads is a build of its own (the fixed model stays on one):
+//   cmake -S . -B build-mt -DDMVR_RTL_THREADS=2 && cmake --build build-mt --target dmvr_bench_rtl
 // Counters: cycles_per_s (simulated clock cycles per wall second), samples_per_s, and for the
 // rtl model samples_per_clock (the hardware's throughput, not the simulator's).
 #include <benchmark/benchmark.h>

@@ -14,7 +14,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dmvr/error.h"
 #include "dmvr/fixed_renderer.h"
 #include "dmvr/formats_io.h"
 #include "dmvr/rpu/rtl_renderer.h"
@@ -46,13 +45,6 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
       const dmvr::FixedVolume fv =
           dmvr::prepare_fixed_volume(volume, scene.volume.gradient, formats);
       const dmvr::RenderResult fixed = dmvr::FixedRenderer(scene, volume, fv, formats).render();
-      if (scene.hardware.reflectance_map) {
-        // Not in the RTL yet (dmvr_shade): refused with one error, never a wrong image.
-        dmvr::rpu::RtlOptions options;
-        options.config = config;
-        EXPECT_THROW(dmvr::rpu::render_rtl(scene, volume, formats, options), dmvr::Error);
-        continue;
-      }
       for (const bool reorder : {false, true}) {
         SCOPED_TRACE(scene_file.stem().string() + " / " + config +
                      (reorder ? " / reordering memory" : " / in-order memory"));

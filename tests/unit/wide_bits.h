@@ -17,6 +17,7 @@ class Bits {
  public:
   explicit Bits(unsigned width) : width_(width), words_((width + 31) / 32, 0) {}
   unsigned width() const { return width_; }
+  bool operator==(const Bits&) const = default;
   const std::vector<std::uint32_t>& words() const { return words_; }
   std::vector<std::uint32_t>& words() { return words_; }
 

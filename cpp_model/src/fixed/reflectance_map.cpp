@@ -48,15 +48,20 @@ MapFactors reflectance_factors(const int64_t gradient[3], const FrameRegisters& 
   return {blend(regs.refl_diffuse), blend(regs.refl_specular)};
 }
 
-Colour illuminate_mapped(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs) {
+Colour light_mapped(const TfEntry& tf, int64_t g2, const MapFactors& factors,
+                    const FrameRegisters& regs) {
   const Colour tf_colour{{tf.r, tf.g, tf.b}};
   if (!regs.shade) return tf_colour;
+  if (g2 == 0 || g2 < regs.grad_thresh2) return light_colour(tf_colour, regs.ka, 0, regs.formats);
+  return light_colour(tf_colour, factors.diffuse,
+                      factors.specular * (int64_t{1} << regs.formats.normal_frac), regs.formats);
+}
+
+Colour illuminate_mapped(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs) {
   int64_t g2 = 0;
   for (int a = 0; a < 3; ++a) g2 += gradient[a] * gradient[a];
-  if (g2 == 0 || g2 < regs.grad_thresh2) return light_colour(tf_colour, regs.ka, 0, regs.formats);
-  const MapFactors m = reflectance_factors(gradient, regs);
-  return light_colour(tf_colour, m.diffuse, m.specular * (int64_t{1} << regs.formats.normal_frac),
-                      regs.formats);
+  const bool lit = regs.shade && g2 != 0 && g2 >= regs.grad_thresh2;
+  return light_mapped(tf, g2, lit ? reflectance_factors(gradient, regs) : MapFactors{}, regs);
 }
 
 }  // namespace dmvr

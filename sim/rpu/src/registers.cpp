@@ -58,10 +58,15 @@ std::vector<RegisterWrite> frame_program(const FrameRegisters& regs) {
     table(TABLE_SPEC, j, static_cast<std::uint64_t>(regs.spec[j]));
   for (std::size_t j = 0; j < regs.rsqrt_seed.size(); ++j)
     table(TABLE_SEED, j, static_cast<std::uint64_t>(regs.rsqrt_seed[j]));
+  // The maps' entry (face·S + j)·S + i, S = 2^M + 1, goes to index i | j << 9 | face << 18.
+  const std::size_t side = (std::size_t{1} << f.refl_face_bits) + 1;
+  const auto map_index = [side](std::size_t e) {
+    return e % side | (e / side % side) << 9 | e / (side * side) << 18;
+  };
   for (std::size_t j = 0; j < regs.refl_diffuse.size(); ++j)
-    table(TABLE_REFL_DIFFUSE, j, static_cast<std::uint64_t>(regs.refl_diffuse[j]));
+    table(TABLE_REFL_DIFFUSE, map_index(j), static_cast<std::uint64_t>(regs.refl_diffuse[j]));
   for (std::size_t j = 0; j < regs.refl_specular.size(); ++j)
-    table(TABLE_REFL_SPECULAR, j, static_cast<std::uint64_t>(regs.refl_specular[j]));
+    table(TABLE_REFL_SPECULAR, map_index(j), static_cast<std::uint64_t>(regs.refl_specular[j]));
   return out;
 }
 

@@ -92,7 +92,7 @@ class RpuSession {
       if (sim_->pix_valid_o) take_pixel(seen++, pixels, regs.width, image, progress, window);
       memory.step(req_fire, request.tag, request.base, rsp_fire);
       watchdog.cycle(sim_.cycle(), req_fire || rsp_fire || sim_->pix_valid_o);
-      sim_.tick();
+      sim_.rising_edge();
     }
     sim_->pix_ready_i = 0;
     sim_->req_ready_i = 0;
@@ -210,9 +210,6 @@ RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats&
                 " image");
   const FixedVolume fv = prepare_fixed_volume(volume, scene.volume.gradient, formats);
   const FrameRegisters regs = make_frame_registers(scene, volume, fv.mapping, formats);
-  if (regs.refl_map && regs.shade)
-    throw Error("rtl: the reflectance-map illumination (hardware.reflectance_map) is not in the "
-                "RTL yet; the fixed and float models have it");
   const VoxelMemory voxels{fv.dims, &fv.words};
   try {
 #define DMVR_RPU_RENDER(name, cls)                                                          \

@@ -15,13 +15,7 @@ foreach(config IN ITEMS default narrow)
   string(APPEND caster_models " X(${config}, Vdmvr_ray_caster_${config})")
 endforeach()
 set(caster_defs DMVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# KNOWN DEFECT (issue 4): the xc7 netlist turns some frames' first ray, with a position component
-# exactly 0, into a miss (about one random base seed in five; the RTL matches the model on every
-# seed), so the netlist run is off by default until the cause is found:
-#   cmake -DDMVR_CASTER_NETLIST=ON ... && DMVR_SEED=18077105037233599316
-#   build/bin/test_dmvr_ray_caster --gtest_filter='*RandomFrames/netlist*'
-option(DMVR_CASTER_NETLIST "run dmvr_ray_caster's unit test on its xc7 netlist" OFF)
-if(DMVR_NETLIST_TESTS AND DMVR_CASTER_NETLIST)
+if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_caster TOP dmvr_ray_caster PREFIX Vdmvr_ray_caster_netlist NETLIST xc7
     SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})
   string(APPEND caster_includes "#include \"Vdmvr_ray_caster_netlist.h\"\n")

@@ -1,11 +1,11 @@
-# dmvr_shade (hdl/raycast/dmvr_shade.sv: dmvr_surface_normal with dmvr_rsqrt, dmvr_illuminate,
-# dmvr_combine) end to end against pipeline.cpp's composition: verilated in the default
-# (RayBits 8), narrow (RayBits 1), wide and dense12 configurations, its Yosys xc7 netlist
-# (default), the unit test and synthesis for xc7 and xcv. In the library dmvr_rtl_shade (see dmvr_combine.cmake).
-# Variables are prefixed shade_.
+# dmvr_shade (hdl/raycast/dmvr_shade.sv: dmvr_reflectance_map and dmvr_surface_normal with
+# dmvr_rsqrt, dmvr_illuminate, dmvr_combine) end to end against pipeline.cpp's composition:
+# verilated in the default (RayBits 8), narrow (RayBits 1), wide and dense12 configurations, its
+# Yosys xc7 netlist (default), the unit test and synthesis for xc7 and xcv. In the library
+# dmvr_rtl_shade (see dmvr_combine.cmake). Variables are prefixed shade_.
 set(shade_rtl hdl/common/dmvr_skid_buffer.sv hdl/raycast/dmvr_rsqrt.sv
-  hdl/raycast/dmvr_surface_normal.sv hdl/raycast/dmvr_illuminate.sv hdl/raycast/dmvr_combine.sv
-  hdl/raycast/dmvr_shade.sv)
+  hdl/raycast/dmvr_reflectance_map.sv hdl/raycast/dmvr_surface_normal.sv
+  hdl/raycast/dmvr_illuminate.sv hdl/raycast/dmvr_combine.sv hdl/raycast/dmvr_shade.sv)
 set(shade_ray_default 8)
 set(shade_ray_narrow 1)
 set(shade_ray_wide 8)

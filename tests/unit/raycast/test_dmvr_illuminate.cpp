@@ -1,13 +1,15 @@
 // Unit test: hdl/raycast/dmvr_illuminate.sv against dmvr::illuminate()
-// (cpp_model/include/dmvr/fixed/illuminate.h) with the normal given, bit-exact on every output
+// (cpp_model/include/dmvr/fixed/illuminate.h) with the normal given, and with REFL_MAP against
+// dmvr::light_mapped() (reflectance_map.h) with the factors given, bit-exact on every output
 // beat through a scoreboard, with random source idles and sink stalls, in the default and
 // narrow configurations and on the Yosys xc7 netlist of the default one. Frame registers:
-// random (SHADE on and off; LIGHT and HALF random unit vectors, axis vectors and any value of
-// their format; KA, KD, KS 0, 1.0 and any value; GRAD_THRESH2 0, random and above every g2;
-// SPEC random or the host's power table) and those of real scenes (make_frame_registers).
+// random (SHADE on and off, REFL_MAP in a third of the shaded frames; LIGHT and HALF random
+// unit vectors, axis vectors and any value of their format; KA, KD, KS 0, 1.0 and any value;
+// GRAD_THRESH2 0, random and above every g2; SPEC random or the host's power table) and those
+// of real scenes (make_frame_registers).
 // Normals: the model's surface_normal() of random gradients, axis normals, N = HALF (N·H
 // rounding past 1), N = -LIGHT, and any value of s(NF+2).NF; g2 0, around GRAD_THRESH2 and
-// random; colours 0, 2^C and random (saturating sums).
+// random; map factors 0, the largest and random; colours 0, 2^C and random (saturating sums).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,6 +30,7 @@
 
 #include "dmvr/fixed/host_setup.h"
 #include "dmvr/fixed/illuminate.h"
+#include "dmvr/fixed/reflectance_map.h"
 #include "dmvr/fixed/surface_normal.h"
 #include "dmvr/float_renderer.h"
 #include "dmvr/formats.h"
@@ -79,7 +82,8 @@ struct Layout {
         nf(static_cast<unsigned>(f.normal_frac)), p(static_cast<unsigned>(f.spec_index_bits)) {}
   unsigned g2() const { return 2 * (g + w); }
   unsigned vec() const { return 3 * (nf + 2); }
-  unsigned in_width() const { return 3 * (c + 1) + g2() + vec() + side; }
+  unsigned factors() const { return (nf + 2) + (nf + 1); }
+  unsigned in_width() const { return 3 * (c + 1) + g2() + vec() + factors() + side; }
   unsigned out_width() const { return 3 * (c + 1) + side; }
   dmvr::Formats f;
   unsigned side, c, g, w, nf, p;
@@ -88,6 +92,7 @@ struct Layout {
 struct Beat {
   dmvr::TfEntry tf;
   dmvr::SurfaceNormal normal;
+  dmvr::MapFactors factors;
   std::uint64_t side = 0;
 };
 
@@ -106,6 +111,9 @@ Bits encode(const Layout& l, const Beat& b) {
   pos += l.g2();
   for (unsigned i = 0; i < 3; ++i) bits.put(pos + i * (l.nf + 2), l.nf + 2, mask(b.normal.n[i], l.nf + 2));
   pos += l.vec();
+  bits.put(pos, l.nf + 2, static_cast<std::uint64_t>(b.factors.diffuse));
+  bits.put(pos + l.nf + 2, l.nf + 1, static_cast<std::uint64_t>(b.factors.specular));
+  pos += l.factors();
   bits.put(pos, l.side, b.side);
   return bits;
 }
@@ -126,6 +134,7 @@ std::string format(const Result& r) {
 }
 
 Result expected(const dmvr::FrameRegisters& regs, const Beat& b) {
+  if (regs.refl_map) return {dmvr::light_mapped(b.tf, b.normal.g2, b.factors, regs), b.side};
   return {dmvr::illuminate(b.tf, b.normal, regs), b.side};
 }
 
@@ -175,6 +184,7 @@ dmvr::FrameRegisters random_registers(Rng& rng, const Layout& l) {
   dmvr::FrameRegisters r;
   r.formats = l.f;
   r.shade = rng.below(6) != 0;
+  r.refl_map = r.shade && rng.below(3) == 0;
   r.light = any_vector(rng, l);
   r.half = rng.below(3) ? unit_vector(rng, l) : any_vector(rng, l);
   const int64_t one = int64_t{1} << l.nf, kmax = 2 * one - 1;
@@ -267,6 +277,8 @@ Beat random_beat(Rng& rng, const Layout& l, const dmvr::FrameRegisters& regs) {
       break;
     default: break;
   }
+  const int64_t dmax = (int64_t{1} << (l.nf + 2)) - 1, smax = (int64_t{1} << (l.nf + 1)) - 1;
+  b.factors = {pick(rng, {0, one, dmax}, 0, dmax), pick(rng, {0, one, smax}, 0, smax)};
   b.side = rng.bits(l.side);
   return b;
 }
@@ -307,6 +319,7 @@ class IllumDut final : public IllumPorts {
       : sim_(name, seed, dmvr::sim::TraceRequest::from_env(name)) {}
   void frame(const Layout& l, const dmvr::FrameRegisters& r) override {
     sim_->shade_i = r.shade;
+    sim_->refl_map_i = r.refl_map;
     to_port(sim_->light_i, vector_bits(l, r.light));
     to_port(sim_->half_i, vector_bits(l, r.half));
     sim_->ka_i = static_cast<std::uint32_t>(r.ka);

@@ -1,16 +1,18 @@
 // Unit test: hdl/raycast/dmvr_shade.sv end to end against the composition of
 // cpp_model/src/fixed/pipeline.cpp (render_ray_fixed): surface_normal(), modulate_opacity(),
-// illuminate(), combine(), bit-exact on every output beat through a scoreboard, with random
-// source idles and sink stalls, in the default and narrow configurations and on the Yosys xc7
-// netlist of the default one. What is compared: ctl always; alpha whenever the beat is not
-// `empty`; the colour only where the model shades (TF alpha != 0 and alpha != 0 after
-// modulation): the model skips transparent samples, the RTL computes them anyway.
+// illuminate() or illuminate_mapped(), combine(), bit-exact on every output beat through a
+// scoreboard, with random source idles and sink stalls, in the default and narrow
+// configurations and on the Yosys xc7 netlist of the default one. What is compared: ctl
+// always; alpha whenever the beat is not `empty`; the colour only where the model shades (TF
+// alpha != 0 and alpha != 0 after modulation): the model skips transparent samples, the RTL
+// computes them anyway.
 // Beats: real scenes' rays (the fixed model's ray caster, sample addressing, interpolation and
 // classification of assets/scenes, with their frame registers and tables), and random beats
 // (gradients zero, largest, one axis, ties; colours and alphas at their ends) under random
-// frame registers (SHADE, GMOD on and off, GMOD gains up to 2^20 - 1, shifts 0 and 40,
-// GRAD_THRESH2 0 and above every g2, KA/KD/KS 0, 1.0 and the largest). REFL_MAP is not
-// implemented by the RTL yet: always 0 here.
+// frame registers (SHADE, GMOD on and off, REFL_MAP in a third of the shaded frames with random
+// maps over the full entry ranges, GMOD gains up to 2^20 - 1, shifts 0 and 40, GRAD_THRESH2 0
+// and above every g2, KA/KD/KS 0, 1.0 and the largest). Latency and capacity are checked on
+// both paths (with and without the reflectance map).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +34,7 @@
 #include "dmvr/fixed/classify.h"
 #include "dmvr/fixed/host_setup.h"
 #include "dmvr/fixed/illuminate.h"
+#include "dmvr/fixed/reflectance_map.h"
 #include "dmvr/fixed/interpolate.h"
 #include "dmvr/fixed/pipeline.h"
 #include "dmvr/fixed/ray_caster.h"
@@ -90,7 +93,13 @@ struct Layout {
   unsigned vec() const { return 3 * (nf + 2); }
   unsigned in_width() const { return rgba() + 3 * gw + ctl(); }
   unsigned out_width() const { return rgba() + ctl(); }
-  unsigned latency() const { return 4 + 3 + 3 * static_cast<unsigned>(f.newton_steps) + 4 + 3; }
+  // dmvr_surface_normal, dmvr_illuminate and dmvr_combine; dmvr_reflectance_map before them.
+  unsigned latency(bool refl_map) const {
+    const unsigned rsqrt = 3 + 3 * static_cast<unsigned>(f.newton_steps);
+    return 4 + rsqrt + 4 + 3 + (refl_map ? 8 + rsqrt : 0);
+  }
+  unsigned map_side() const { return (1u << f.refl_face_bits) + 1; }
+  unsigned map_entries() const { return 6 * map_side() * map_side(); }
   dmvr::Formats f;
   unsigned ray, c, a, gw, nf, p;
 };
@@ -170,7 +179,9 @@ Result expected(const dmvr::FrameRegisters& regs, const Beat& b) {
       return r;
     }
   }
-  const dmvr::ShadedSample s = dmvr::combine(tf, dmvr::illuminate(tf, normal, regs));
+  const dmvr::ShadedSample s =
+      dmvr::combine(tf, regs.refl_map ? dmvr::illuminate_mapped(tf, b.g, regs)
+                                      : dmvr::illuminate(tf, normal, regs));
   r.colour = s.colour;
   r.alpha = s.alpha;
   return r;
@@ -198,6 +209,11 @@ dmvr::FrameRegisters random_registers(Rng& rng, const Layout& l) {
   r.formats = l.f;
   r.shade = rng.below(4) != 0;
   r.gmod = rng.below(2) != 0;
+  r.refl_map = r.shade && rng.below(3) == 0;
+  for (unsigned e = 0; r.refl_map && e < l.map_entries(); ++e) {
+    r.refl_diffuse.push_back(static_cast<int64_t>(rng.bits(l.nf + 2)));
+    r.refl_specular.push_back(static_cast<int64_t>(rng.bits(l.nf + 1)));
+  }
   r.light = unit_vector(rng, l);
   r.half = unit_vector(rng, l);
   if (rng.below(4) == 0) {  // light along an axis, half = light (headlight)
@@ -332,6 +348,7 @@ class ShadePorts {
   virtual void frame(const Layout& l, const dmvr::FrameRegisters& regs) = 0;
   virtual void write_spec(bool we, unsigned addr, int64_t data) = 0;
   virtual void write_seed(bool we, unsigned addr, int64_t data) = 0;
+  virtual void write_map(bool we, bool specular, unsigned addr, int64_t data) = 0;
   virtual void drive(bool in_valid, const Bits& in_data, bool out_ready) = 0;
   virtual bool in_ready() = 0;
   virtual bool out_valid() = 0;
@@ -355,7 +372,7 @@ class ShadeDut final : public ShadePorts {
   void frame(const Layout& l, const dmvr::FrameRegisters& r) override {
     sim_->shade_i = r.shade;
     sim_->gmod_i = r.gmod;
-    sim_->refl_map_i = 0;
+    sim_->refl_map_i = r.refl_map;
     to_port(sim_->light_i, vector_bits(l, r.light));
     to_port(sim_->half_i, vector_bits(l, r.half));
     sim_->ka_i = static_cast<std::uint32_t>(r.ka);
@@ -365,10 +382,6 @@ class ShadeDut final : public ShadePorts {
     sim_->gmod_lo_i = static_cast<std::uint32_t>(r.gmod_lo);
     sim_->gmod_gain_i = static_cast<std::uint32_t>(r.gmod_gain);
     sim_->gmod_shift_i = static_cast<std::uint8_t>(r.gmod_shift);
-    sim_->refl_we_i = 0;
-    sim_->refl_sel_i = 0;
-    sim_->refl_addr_i = 0;
-    sim_->refl_data_i = 0;
   }
   void write_spec(bool we, unsigned addr, int64_t data) override {
     sim_->spec_we_i = we;
@@ -379,6 +392,12 @@ class ShadeDut final : public ShadePorts {
     sim_->seed_we_i = we;
     sim_->seed_addr_i = static_cast<std::uint32_t>(addr);
     sim_->seed_data_i = static_cast<std::uint32_t>(data);
+  }
+  void write_map(bool we, bool specular, unsigned addr, int64_t data) override {
+    sim_->refl_we_i = we;
+    sim_->refl_sel_i = specular;
+    sim_->refl_addr_i = addr;
+    sim_->refl_data_i = static_cast<std::uint32_t>(data);
   }
   void drive(bool in_valid, const Bits& in_data, bool out_ready) override {
     sim_->in_valid_i = in_valid;
@@ -433,14 +452,16 @@ std::string describe(const dmvr::FrameRegisters& r, const Beat& b) {
   std::ostringstream os;
   os << "input: tf (" << b.tf.r << ", " << b.tf.g << ", " << b.tf.b << ", " << b.tf.a
      << "), g (" << b.g[0] << ", " << b.g[1] << ", " << b.g[2] << ")\n"
-     << "frame: shade " << r.shade << ", gmod " << r.gmod << " lo " << r.gmod_lo << " gain "
-     << r.gmod_gain << " shift " << r.gmod_shift << ", ka " << r.ka << ", kd " << r.kd
-     << ", ks " << r.ks << ", grad_thresh2 " << r.grad_thresh2 << "\n";
+     << "frame: shade " << r.shade << ", refl_map " << r.refl_map << ", gmod " << r.gmod
+     << " lo " << r.gmod_lo << " gain " << r.gmod_gain << " shift " << r.gmod_shift
+     << ", ka " << r.ka << ", kd " << r.kd << ", ks " << r.ks << ", grad_thresh2 "
+     << r.grad_thresh2 << "\n";
   return os.str();
 }
 
-// One frame: the registers set, a reset, SPEC and SEED written through their ports, the beats
-// through the dut, every output beat compared with the model's; then 4 drained cycles.
+// One frame: the registers set, a reset, SPEC, SEED and the maps written through their ports
+// (the maps' entry (face·S + j)·S + i, S = 2^M + 1, at port address i | j << 9 | face << 18),
+// the beats through the dut, every output beat compared with the model's; then 4 drained cycles.
 StreamLog run(ShadePorts& dut, const std::string& label, Rng& rng, const Layout& l,
               const dmvr::FrameRegisters& regs, const std::vector<Beat>& beats,
               const TrafficProfile& profile, const SinkScript& script = {}) {
@@ -454,6 +475,7 @@ StreamLog run(ShadePorts& dut, const std::string& label, Rng& rng, const Layout&
   dut.frame(l, regs);
   dut.write_spec(false, 0, 0);
   dut.write_seed(false, 0, 0);
+  dut.write_map(false, false, 0, 0);
   dut.drive(false, idle, false);
   dut.reset();
   const std::size_t entries = std::max(regs.spec.size(), regs.rsqrt_seed.size());
@@ -465,6 +487,17 @@ StreamLog run(ShadePorts& dut, const std::string& label, Rng& rng, const Layout&
   }
   dut.write_spec(false, 0, 0);
   dut.write_seed(false, 0, 0);
+  const unsigned side = l.map_side(), map = static_cast<unsigned>(regs.refl_diffuse.size());
+  for (unsigned e = 0; e < 2 * map; ++e) {
+    const bool specular = e >= map;
+    const unsigned entry = e % map;
+    const unsigned address =
+        entry % side | (entry / side % side) << 9 | entry / (side * side) << 18;
+    dut.write_map(true, specular, address,
+                  specular ? regs.refl_specular[entry] : regs.refl_diffuse[entry]);
+    dut.tick();
+  }
+  dut.write_map(false, false, 0, 0);
   const std::uint64_t start = dut.cycle();
   while (scoreboard.matched() < beats.size()) {
     if (script) script(dut.cycle() - start, sink);
@@ -526,7 +559,8 @@ struct Coverage {
 };
 
 const char* const kScenes[] = {"volume_neghip_persp.json", "volume_neghip_gmod_persp.json",
-                               "volume_ml_persp.json", "default.json"};
+                               "volume_neghip_reflmap_persp.json", "volume_ml_persp.json",
+                               "default.json"};
 
 class ShadeRandom : public ::testing::TestWithParam<std::tuple<Point, TrafficProfile>> {};
 
@@ -580,25 +614,34 @@ TEST_P(ShadePoint, FullThroughput) {
   const Point& point = GetParam();
   const Layout l = layout(point);
   Bench<ShadePorts> bench(kUnit, point);
-  const dmvr::FrameRegisters regs = random_registers(bench.rng, l);
   const unsigned beats = 500;
-  const StreamLog log =
-      run(*bench.dut, bench.label, bench.rng, l, regs, random_beats(bench.rng, l, beats),
-          {"none", 0, 0});
-  dmvr::unit::expect_full_throughput(log, beats, l.latency());
+  for (const bool refl_map : {false, true}) {
+    dmvr::FrameRegisters regs;
+    do regs = random_registers(bench.rng, l);
+    while (regs.refl_map != refl_map);
+    const StreamLog log =
+        run(*bench.dut, bench.label, bench.rng, l, regs, random_beats(bench.rng, l, beats),
+            {"none", 0, 0});
+    dmvr::unit::expect_full_throughput(log, beats, l.latency(refl_map));
+  }
 }
 
-// Capacity: every stage register of the three units and their skid buffers' second slots.
+// Capacity: every stage register of the units on the path and their skid buffers' second
+// slots.
 TEST_P(ShadePoint, BackPressure) {
   const Point& point = GetParam();
   const Layout l = layout(point);
   Bench<ShadePorts> bench(kUnit, point);
-  const dmvr::FrameRegisters regs = random_registers(bench.rng, l);
-  const StreamLog log =
-      run(*bench.dut, bench.label, bench.rng, l, regs, random_beats(bench.rng, l, 400),
-          {"busy", 0, 20}, dmvr::sim::stall_sink(30, 100));
-  EXPECT_EQ(log.max_inside, l.latency() + 3);
-  EXPECT_GE(log.in_stalls, 40u);
+  for (const bool refl_map : {false, true}) {
+    dmvr::FrameRegisters regs;
+    do regs = random_registers(bench.rng, l);
+    while (regs.refl_map != refl_map);
+    const StreamLog log =
+        run(*bench.dut, bench.label, bench.rng, l, regs, random_beats(bench.rng, l, 400),
+            {"busy", 0, 20}, dmvr::sim::stall_sink(30, 100));
+    EXPECT_EQ(log.max_inside, l.latency(refl_map) + (refl_map ? 4 : 3));
+    EXPECT_GE(log.in_stalls, 40u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sweep, ShadePoint, ::testing::ValuesIn(kPoints), ParamName());

@@ -27,5 +27,8 @@ MapFactors reflectance_factors(const int64_t gradient[3], const FrameRegisters& 
 // The sample colour: without SHADE the TF colour; g2 = 0 or g2 < GRAD_THRESH2 gives the ambient
 // colour as in illuminate(); otherwise light_colour(c, diffuse, specular·2^NF).
 Colour illuminate_mapped(const TfEntry& tf, const int64_t gradient[3], const FrameRegisters& regs);
+// The same from g2 = Σ g_i² and the factors (which are not read in the first two cases).
+Colour light_mapped(const TfEntry& tf, int64_t g2, const MapFactors& factors,
+                    const FrameRegisters& regs);
 
 }  // namespace dmvr

@@ -25,6 +25,7 @@
 // Counters: requests, responses, the largest number outstanding after any edge.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstddef>
@@ -150,11 +151,14 @@ std::uint64_t port_bits(const Port& port, unsigned pos, unsigned n) {
   if constexpr (std::is_integral_v<Port>) {
     const std::uint64_t v = static_cast<std::uint64_t>(port) >> pos;
     return n >= 64 ? v : v & ((std::uint64_t{1} << n) - 1);
-  } else {
+  } else {  // a VlWide of 32-bit words, a word's share at a time
     std::uint64_t v = 0;
-    for (unsigned i = 0; i < n; ++i) {
-      const unsigned b = pos + i;
-      v |= std::uint64_t{(port.at(b / 32) >> (b % 32)) & 1u} << i;
+    for (unsigned got = 0; got < n;) {
+      const unsigned b = pos + got, off = b % 32, take = std::min(n - got, 32 - off);
+      const std::uint64_t bits = (std::uint64_t{port.at(b / 32)} >> off) &
+                                 ((std::uint64_t{1} << take) - 1);
+      v |= bits << got;
+      got += take;
     }
     return v;
   }
@@ -167,15 +171,14 @@ void set_port_bits(Port& port, unsigned pos, unsigned n, std::uint64_t value) {
     const std::uint64_t mask = (n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1) << pos;
     const std::uint64_t v = (static_cast<std::uint64_t>(port) & ~mask) | ((value << pos) & mask);
     port = static_cast<Port>(v);
-  } else {
-    for (unsigned i = 0; i < n; ++i) {
-      const unsigned b = pos + i;
-      const std::uint32_t bit = std::uint32_t{1} << (b % 32);
-      if ((value >> i) & 1) {
-        port.at(b / 32) |= bit;
-      } else {
-        port.at(b / 32) &= ~bit;
-      }
+  } else {  // a VlWide of 32-bit words, a word's share at a time
+    for (unsigned done = 0; done < n;) {
+      const unsigned b = pos + done, off = b % 32, take = std::min(n - done, 32 - off);
+      const std::uint32_t mask =
+          static_cast<std::uint32_t>(((std::uint64_t{1} << take) - 1) << off);
+      const std::uint32_t bits = static_cast<std::uint32_t>((value >> done) << off);
+      port.at(b / 32) = (port.at(b / 32) & ~mask) | (bits & mask);
+      done += take;
     }
   }
 }

@@ -130,14 +130,19 @@ class Clocked : public Simulation<Model> {
 
   // One clock. Inputs set before the call are sampled at its rising edge.
   void tick() {
-    Model& m = this->dut();
     this->eval();
+    rising_edge();
+  }
+
+  // The same when eval() ran after the last input change (saves an evaluation per cycle).
+  // The falling edge is evaluated with the next cycle's inputs: no logic runs on it.
+  void rising_edge() {
+    Model& m = this->dut();
     this->dump(10 * this->cycle_);
     m.clk_i = 1;
     this->eval();
     this->dump(10 * this->cycle_ + 5);
     m.clk_i = 0;
-    this->eval();
     ++this->cycle_;
   }
 
