@@ -1,3 +1,4 @@
 add_subdirectory(harness)
+add_subdirectory(mem)
 add_subdirectory(rpu)
 add_subdirectory(app)

@@ -10,6 +10,7 @@ gtest_discover_tests(dmvr_model_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 300 LA
 
 add_subdirectory(unit)
 add_subdirectory(unit/fixed)
+add_subdirectory(unit/mem)
 add_subdirectory(unit/raycast)
 add_subdirectory(system)
 add_subdirectory(bench)

@@ -41,6 +41,9 @@
 
 module dmvr_reflectance_map #(
   parameter  int unsigned SideWidth    = 1,
+  // The map's banks in block RAM (synthesis) or distributed RAM (netlist simulation: Yosys
+  // 0.23 has no simulation model of RAMB18E1).
+  parameter  bit          BlockRam     = 1'b1,
   // Derived, do not override: the stream widths.
   localparam int unsigned G            = dmvr_fixed_pkg::GRADIENT_BITS,
   localparam int unsigned W            = dmvr_fixed_pkg::WEIGHT_BITS,
@@ -124,22 +127,35 @@ module dmvr_reflectance_map #(
   logic [4*DW-1:0] rd_diffuse;    // per bank, registered reads
   logic [4*SW-1:0] rd_specular;
   for (genvar b = 0; b < 4; b++) begin : g_bank
-    (* ram_style = "distributed" *)
-    logic [DW-1:0] diffuse [Depth];
-    (* ram_style = "distributed" *)
-    logic [SW-1:0] specular [Depth];
-    always_ff @(posedge clk_i) begin
-      if (refl_we_i && w_in_range && w_bank == 2'(b) && !refl_sel_i) begin
-        diffuse[w_addr] <= refl_data_i;
+    logic we_diffuse, we_specular;
+    assign we_diffuse  = refl_we_i && w_in_range && w_bank == 2'(b) && !refl_sel_i;
+    assign we_specular = refl_we_i && w_in_range && w_bank == 2'(b) && refl_sel_i;
+    // The same RAMs twice, as the attribute cannot take a parameter.
+    if (BlockRam) begin : g_block
+      (* ram_style = "block" *)
+      logic [DW-1:0] diffuse [Depth];
+      (* ram_style = "block" *)
+      logic [SW-1:0] specular [Depth];
+      always_ff @(posedge clk_i) begin
+        if (we_diffuse) diffuse[w_addr] <= refl_data_i;
+        if (we_specular) specular[w_addr] <= refl_data_i[SW-1:0];
+        if (en) begin
+          rd_diffuse[b * DW +: DW]  <= diffuse[rd_addr[b * BA +: BA]];
+          rd_specular[b * SW +: SW] <= specular[rd_addr[b * BA +: BA]];
+        end
       end
-      if (refl_we_i && w_in_range && w_bank == 2'(b) && refl_sel_i) begin
-        specular[w_addr] <= refl_data_i[SW-1:0];
-      end
-    end
-    always_ff @(posedge clk_i) begin
-      if (en) begin
-        rd_diffuse[b * DW +: DW]  <= diffuse[rd_addr[b * BA +: BA]];
-        rd_specular[b * SW +: SW] <= specular[rd_addr[b * BA +: BA]];
+    end else begin : g_distributed
+      (* ram_style = "distributed" *)
+      logic [DW-1:0] diffuse [Depth];
+      (* ram_style = "distributed" *)
+      logic [SW-1:0] specular [Depth];
+      always_ff @(posedge clk_i) begin
+        if (we_diffuse) diffuse[w_addr] <= refl_data_i;
+        if (we_specular) specular[w_addr] <= refl_data_i[SW-1:0];
+        if (en) begin
+          rd_diffuse[b * DW +: DW]  <= diffuse[rd_addr[b * BA +: BA]];
+          rd_specular[b * SW +: SW] <= specular[rd_addr[b * BA +: BA]];
+        end
       end
     end
   end

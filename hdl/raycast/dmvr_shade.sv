@@ -39,6 +39,7 @@
 
 module dmvr_shade #(
   parameter  int unsigned RayBits      = 8,
+  parameter  bit          ReflBlockRam = 1'b1,  // dmvr_reflectance_map's BlockRam
   // Derived, do not override: the stream widths.
   localparam int unsigned C            = dmvr_fixed_pkg::COLOR_BITS,
   localparam int unsigned A            = dmvr_fixed_pkg::ALPHA_BITS,
@@ -123,7 +124,8 @@ module dmvr_shade #(
   logic [MOutW-1:0] m2n_data;
 
   dmvr_reflectance_map #(
-    .SideWidth(MSide)
+    .SideWidth(MSide),
+    .BlockRam (ReflBlockRam)
   ) u_map (
     .clk_i      (clk_i),
     .rst_i      (rst_i),

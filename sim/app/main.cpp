@@ -2,7 +2,8 @@
 //   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json] [RTL]
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
-//   RTL options (--model rtl only): --memory-latency N, --memory-reorder, --seed N,
+//   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
+//   (ideal), --cas-latency 2|3, --bank-map linear|xy (sdram), --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
@@ -65,6 +66,34 @@ void write_json(const json& doc, const fs::path& file) {
   fs::rename(partial, file);
 }
 
+// The SDRAM voxel memory's keys (docs/interfaces.md §10.5): page_hit_ratio is row hits over the
+// memories' column accesses in the frame (each sample reads one word from each of the eight
+// memories; a word read again counts again); there is no word cache yet, so cache_hit_ratio is
+// null.
+json memory_json(const dmvr::MemoryStats& m) {
+  std::uint64_t hits = 0, misses = 0, accesses = 0;
+  json memories = json::array();
+  for (const dmvr::MemoryUnitStats& u : m.memories) {
+    hits += u.row_hits;
+    misses += u.row_misses;
+    for (const std::uint64_t a : u.bank_accesses) accesses += a;
+    memories.push_back({{"row_hits", u.row_hits},
+                        {"row_misses", u.row_misses},
+                        {"refreshes", u.refreshes},
+                        {"bank_activates", u.bank_activates},
+                        {"bank_accesses", u.bank_accesses}});
+  }
+  return {{"memory", "sdram"},
+          {"organisation", m.organisation},
+          {"load_cycles", m.load_cycles},
+          {"memory_accesses", accesses},
+          {"row_hits", hits},
+          {"row_misses", misses},
+          {"page_hit_ratio", accesses ? static_cast<double>(hits) / accesses : 0.0},
+          {"cache_hit_ratio", nullptr},
+          {"memories", memories}};
+}
+
 json stats_json(const dmvr::RenderStats& s, const std::string& model, const std::string& config,
                 const dmvr::Scene& scene) {
   json j = {{"model", model},
@@ -80,6 +109,7 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
     const dmvr::HardwareStats& h = *s.hardware;
     j["cycles"] = h.cycles;
     j["samples_per_clock"] = h.cycles ? static_cast<double>(s.samples) / h.cycles : 0.0;
+    j["frames_per_second_at_100mhz"] = h.cycles ? 1e8 / static_cast<double>(h.cycles) : 0.0;
     j["discarded_samples"] = h.discarded_samples;
     json stalls = json::object(), idles = json::object();
     for (const dmvr::StreamCycles& c : h.streams) {
@@ -88,20 +118,34 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
     }
     j["stall_cycles"] = stalls;
     j["idle_cycles"] = idles;
+    if (h.memory) j.update(memory_json(*h.memory));
   }
   return j;
 }
 
 // The options of the rtl model, shared by render and compare.
 struct RtlArgs {
-  unsigned memory_latency = 8;
+  std::string memory = "ideal", bank_map = "linear";
+  unsigned memory_latency = 8, cas_latency = 2;
   bool memory_reorder = false;
   std::uint64_t seed = 1;
   std::string trace, trace_window, trace_pixel;
   CLI::Option* latency_option = nullptr;
+  CLI::Option* cas_option = nullptr;
+  CLI::Option* bank_map_option = nullptr;
 };
 
 void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
+  cmd->add_option("--memory", args.memory,
+                  "rtl: ideal (default) or sdram (dmvr_voxel_memory on simulated SDRAMs)")
+      ->check(CLI::IsMember({"ideal", "sdram"}));
+  args.cas_option = cmd->add_option("--cas-latency", args.cas_latency,
+                                    "rtl --memory sdram: CAS latency, 2 (default) or 3")
+                        ->check(CLI::IsMember({2u, 3u}));
+  args.bank_map_option =
+      cmd->add_option("--bank-map", args.bank_map,
+                      "rtl --memory sdram: blocks to banks, linear (default) or xy")
+          ->check(CLI::IsMember({"linear", "xy"}));
   args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
                                         "rtl: ideal memory latency in cycles (default 8)")
                             ->check(CLI::Range(1u, 100000u));
@@ -135,16 +179,24 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
                      !args.trace_pixel.empty() || args.memory_reorder ||
                      args.latency_option->count() > 0;
-  if (given && !rtl_runs)
-    throw dmvr::Error("--memory-latency, --memory-reorder and --trace* need the rtl model");
+  const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0;
+  if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
+    throw dmvr::Error("--memory*, --cas-latency, --bank-map and --trace* need the rtl model");
+  if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
+    throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
+  if (args.memory == "ideal" && sdram_given)
+    throw dmvr::Error("--cas-latency and --bank-map are for --memory sdram");
   if ((!args.trace_window.empty() || !args.trace_pixel.empty()) && args.trace.empty())
     throw dmvr::Error("--trace-window and --trace-pixel need --trace FILE.fst");
   if (!args.trace_window.empty() && !args.trace_pixel.empty())
     throw dmvr::Error("give --trace-window or --trace-pixel, not both");
   dmvr::rpu::RtlOptions o;
   o.config = config;
+  o.sdram = args.memory == "sdram";
   o.memory_latency = args.memory_latency;
   o.memory_reorder = args.memory_reorder;
+  o.cas_latency = args.cas_latency;
+  o.xy_bank_map = args.bank_map == "xy";
   o.seed = args.seed;
   o.trace_file = args.trace;
   if (!args.trace.empty()) check_writable_location(args.trace, "trace");

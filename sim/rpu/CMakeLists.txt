@@ -30,7 +30,8 @@ add_library(dmvr_rpu_sim STATIC src/registers.cpp src/rtl_renderer.cpp)
 target_include_directories(dmvr_rpu_sim PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(dmvr_rpu_sim PRIVATE DMVR_RPU_TAG_BITS=${DMVR_RPU_TAG_BITS})
-target_link_libraries(dmvr_rpu_sim PUBLIC dmvr_model PRIVATE dmvr_harness dmvr_rtl_rpu)
+target_link_libraries(dmvr_rpu_sim PUBLIC dmvr_model
+  PRIVATE dmvr_harness dmvr_rtl_rpu dmvr_mem_sim dmvr_rtl_voxel_memory)
 target_compile_options(dmvr_rpu_sim PRIVATE -Wall -Wextra -Wpedantic)
 
 # The save file against a one-pixel trace of a small scene, as a user makes it.

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -70,6 +72,51 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
   }
 }
 
+// The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs, the volume downloaded through
+// its write port) changes time, never results: every example scene equal to the fixed model in
+// both configurations (CAS latency 2 with the linear bank map, 3 with the xy one), with every
+// SDRAM rule checked on the way.
+TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
+  for (const std::string& config : dmvr::rpu::rtl_configs()) {
+    const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
+    const bool second = config != dmvr::rpu::rtl_configs().front();
+    for (const fs::path& scene_file : example_scenes()) {
+      SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram");
+      dmvr::Scene scene = dmvr::load_scene(scene_file);
+      scene.camera.width = scene.camera.height = kSize;
+      const dmvr::Volume volume = dmvr::load_scene_volume(scene);
+      const dmvr::FixedVolume fv =
+          dmvr::prepare_fixed_volume(volume, scene.volume.gradient, formats);
+      const dmvr::RenderResult fixed = dmvr::FixedRenderer(scene, volume, fv, formats).render();
+      dmvr::rpu::RtlOptions options;
+      options.config = config;
+      options.sdram = true;
+      options.cas_latency = second ? 3 : 2;
+      options.xy_bank_map = second;
+      const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+      ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
+      const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+      std::uint64_t hits = 0, accesses = 0;
+      for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
+        hits += m.row_hits;
+        for (const std::uint64_t a : m.bank_accesses) accesses += a;
+      }
+      std::printf("%-28s %-7s sdram    cycles %8llu  samples %7llu  %.3f samples/clock  "
+                  "%.3f page hits\n",
+                  scene_file.stem().c_str(), config.c_str(),
+                  static_cast<unsigned long long>(hw.cycles),
+                  static_cast<unsigned long long>(rtl.stats.samples),
+                  double(rtl.stats.samples) / double(hw.cycles), double(hits) / double(accesses));
+      EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+      EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+      EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+      EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+      EXPECT_GT(hw.memory->load_cycles, 0u);
+      EXPECT_GT(accesses, 0u);
+    }
+  }
+}
+
 // A small copy of the perspective neghip scene (its volume path made absolute).
 class RtlCli : public dmvr::test::TempDirTest {
  protected:
@@ -100,6 +147,37 @@ TEST_F(RtlCli, RenderWritesImageAndHardwareStats) {
   EXPECT_GT(stats["cycles"].get<double>(), stats["samples"].get<double>());
   EXPECT_GT(stats["samples_per_clock"].get<double>(), 0.0);
   EXPECT_EQ(stats["stall_cycles"].size(), 8u);
+}
+
+TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
+  const std::string base = "render " + scene_file().string() + " --model rtl -o ";
+  const auto ideal = dmvr::test::run(base + (dir_ / "ideal.png").string());
+  ASSERT_EQ(ideal.status, 0) << ideal.output;
+  const auto sdram = dmvr::test::run(base + (dir_ / "sdram.png").string() +
+                                     " --memory sdram --cas-latency 3 --stats " +
+                                     (dir_ / "stats.json").string());
+  ASSERT_EQ(sdram.status, 0) << sdram.output;
+  std::ifstream a(dir_ / "ideal.png", std::ios::binary), b(dir_ / "sdram.png", std::ios::binary);
+  EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {},
+                         std::istreambuf_iterator<char>(b), {}))
+      << "the sdram image differs from the ideal memory's";
+  nlohmann::json stats;
+  std::ifstream(dir_ / "stats.json") >> stats;
+  EXPECT_EQ(stats["memory"], "sdram");
+  EXPECT_EQ(stats["organisation"], "cubic8");
+  ASSERT_EQ(stats["memories"].size(), 8u);
+  const double ratio = stats["page_hit_ratio"].get<double>();
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LE(ratio, 1.0);
+  EXPECT_TRUE(stats["cache_hit_ratio"].is_null());
+  EXPECT_GT(stats["frames_per_second_at_100mhz"].get<double>(), 0.0);
+  EXPECT_GT(stats["load_cycles"].get<double>(), 0.0);
+  std::uint64_t accesses = 0;
+  for (const auto& m : stats["memories"]) {
+    ASSERT_EQ(m["bank_accesses"].size(), 4u);
+    for (const auto& a : m["bank_accesses"]) accesses += a.get<std::uint64_t>();
+  }
+  EXPECT_EQ(accesses, stats["memory_accesses"].get<std::uint64_t>());
 }
 
 TEST_F(RtlCli, CompareReportsRtlIdenticalToFixed) {
@@ -143,12 +221,27 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
            " --trace-window 5-9 -o " + out,
        "expected two non-negative integers"},
       {"render " + scene + " --model rtl --config wide -o " + out, "not verilated"},
+      {"render " + scene + " --model fixed --memory sdram -o " + out, "need the rtl model"},
+      {"render " + scene + " --model rtl --memory sdram --memory-reorder -o " + out,
+       "are for --memory ideal"},
+      {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
   };
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
     const auto r = dmvr::test::run(args);
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // Values outside an option's set are usage errors: CLI11's status and message.
+  for (const std::string& args :
+       {"render " + scene + " --model rtl --memory sdram --cas-latency 4 -o " + out,
+        "render " + scene + " --model rtl --memory dram -o " + out,
+        "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out}) {
+    SCOPED_TRACE(args);
+    const auto r = dmvr::test::run(args);
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("not in {"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
   }
 }

@@ -21,10 +21,22 @@ struct StreamCycles {
   std::string stream;
   uint64_t stall = 0, idle = 0;
 };
+// The SDRAM voxel memory over one frame (rtl --memory sdram): per memory, the controller's
+// counts and, per SDRAM bank, ACTIVEs and column accesses (READ + WRITE).
+struct MemoryUnitStats {
+  uint64_t row_hits = 0, row_misses = 0, refreshes = 0;
+  std::vector<uint64_t> bank_activates, bank_accesses;
+};
+struct MemoryStats {
+  std::string organisation;
+  uint64_t load_cycles = 0;  // the volume download before the frame (not in `cycles`)
+  std::vector<MemoryUnitStats> memories;
+};
 struct HardwareStats {
   uint64_t cycles = 0;
   uint64_t discarded_samples = 0;  // issued after early ray termination, dropped
   std::vector<StreamCycles> streams;
+  std::optional<MemoryStats> memory;
 };
 
 struct RenderStats {

@@ -20,7 +20,7 @@ endforeach()
 set(refl_defs)
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_shade TOP dmvr_reflectance_map PREFIX Vdmvr_reflectance_map_netlist
-    NETLIST xc7 PARAMS SideWidth=${refl_side_default}
+    NETLIST xc7 PARAMS SideWidth=${refl_side_default} BlockRam=0
     SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${refl_rtl})
   string(APPEND refl_includes "#include \"Vdmvr_reflectance_map_netlist.h\"\n")
   list(APPEND refl_defs DMVR_NETLIST DMVR_MAP_NETLIST_SIDE=${refl_side_default})

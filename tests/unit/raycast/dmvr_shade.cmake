@@ -23,7 +23,8 @@ endforeach()
 set(shade_defs DMVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_shade TOP dmvr_shade PREFIX Vdmvr_shade_netlist NETLIST xc7
-    PARAMS RayBits=${shade_ray_default} SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${shade_rtl})
+    PARAMS RayBits=${shade_ray_default} ReflBlockRam=0
+    SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${shade_rtl})
   string(APPEND shade_includes "#include \"Vdmvr_shade_netlist.h\"\n")
   list(APPEND shade_defs DMVR_NETLIST DMVR_SHADE_NETLIST_RAY_BITS=${shade_ray_default})
 endif()

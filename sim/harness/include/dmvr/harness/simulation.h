@@ -74,6 +74,7 @@ class Simulation {
   }
 
   Model& dut() { return *model_; }
+  const Model& dut() const { return *model_; }
   Model* operator->() { return model_.get(); }
   const std::string& name() const { return name_; }
   VerilatedContext& context() { return *context_; }

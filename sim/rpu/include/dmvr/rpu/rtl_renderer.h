@@ -1,8 +1,10 @@
 // The `rtl` model: a frame rendered by the verilated dmvr_rpu (hdl/raycast/dmvr_rpu.sv), driven
 // only through what the hardware exposes: the host programs the registers and tables of
 // docs/interfaces.md §8.9 from the fixed model's set-up (make_frame_registers, the voxel words of
-// prepare_fixed_volume), an ideal memory (dmvr/harness/ideal_memory.h) answers the memory port,
-// and the frame-out stream fills the image. Counts come from the RPU's counter registers.
+// prepare_fixed_volume), an ideal memory (dmvr/harness/ideal_memory.h) or the SDRAM voxel memory
+// (dmvr/mem/sdram_voxel_memory.h, the volume downloaded through its write port first) answers
+// the memory port, and the frame-out stream fills the image. Counts come from the RPU's counter
+// registers and the memory controllers'.
 #pragma once
 
 #include <cstdint>
@@ -19,8 +21,11 @@ namespace dmvr::rpu {
 
 struct RtlOptions {
   std::string config = "default";  // must be one of rtl_configs(); `formats` must be its widths
+  bool sdram = false;              // dmvr_voxel_memory on simulated SDRAMs, else the ideal one
   unsigned memory_latency = 8;     // ideal memory: cycles from request to response, >= 1
   bool memory_reorder = false;     // ideal memory: responses in random order
+  unsigned cas_latency = 2;        // sdram: 2 or 3
+  bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
   std::uint64_t seed = 1;          // reordering and the RTL's random initial values
   // FST trace: of the cycles [trace_start, trace_end), or, with trace_pixel_x >= 0, of the
   // cycles from the caster's start of that pixel's ray to its pixel out (found by a first,

@@ -1,0 +1,265 @@
+// dmvr_voxel_memory: the RPU's memory port on eight SDRAM memories with cubic addressing.
+//   Latency   : a sample whose eight words hit open rows leaves rsp CL + 8 cycles after its
+//               request moved; one sample per cycle while every memory hits
+//   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
+//               sd_* eight SDRAMs' pins (memory m at bits m·W), cfg_* timing and layout,
+//               per-memory counters, ready_o
+//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8: where
+//               each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
+//               dmvr::VoxelMemory::read_neighbours()
+//   Test      : tests/unit/mem/test_dmvr_voxel_memory.cpp
+// Purpose: docs/interfaces.md §10.4. A request {tag, base x, y, z, level} reads the word of
+// base + d from memory m = (x&1) | (y&1)<<1 | (z&1)<<2 of base + d, for each d: exactly one word
+// per memory, at local coordinates (base + d) >> 1 in blocks of 8x8x8 words (one SDRAM row),
+// column lx&7 | (ly&7)<<3 | (lz&7)<<6, block (bx, by, bz) = local >> 3 mapped to bank and row by
+// cfg_bank_map_i (0 linear: i = bx + cfg_blocks_x·(by + cfg_blocks_y·bz), bank i mod 4, row
+// i div 4; 1 xy: bank (bx&1) | (by&1)<<1, row (bx>>1) + ⌈cfg_blocks_x/2⌉·((by>>1) +
+// ⌈cfg_blocks_y/2⌉·bz)). The host writes the stored volume (one voxel more per axis, a copy of
+// the last) word by word: wr_data_i = memory [3], bank, row, column, word [32]; a write goes
+// before a waiting read, and the host writes only while no frame runs. Per memory an address
+// FIFO (AddrDepth) before its dmvr_sdram_ctrl, whose response FIFO is the voxel FIFO
+// (VoxelDepth); a response leaves when all eight memories have the sample's word, the words
+// permuted into the order dx + 2·dy + 4·dz.
+`default_nettype none
+
+module dmvr_voxel_memory #(
+  parameter  int unsigned DimBits    = dmvr_fixed_pkg::DIM_BITS,
+  parameter  int unsigned TagBits    = 4,
+  parameter  int unsigned AddrDepth  = 8,
+  parameter  int unsigned VoxelDepth = 8,
+  parameter  int unsigned TagDepth   = 32,  // samples between request and response; more than
+                                            // AddrDepth + VoxelDepth + 2 never stalls on it
+  localparam int unsigned BankBits   = 2,
+  localparam int unsigned RowBits    = 12,
+  localparam int unsigned ColBits    = 9,
+  localparam int unsigned BlockBits  = DimBits - 3,  // blocks per axis of a memory's grid
+  localparam int unsigned Memories   = 8,
+  localparam int unsigned ReqWidth   = TagBits + 3 * DimBits + 4,
+  localparam int unsigned RspWidth   = TagBits + 8 * 32,
+  localparam int unsigned WrWidth    = 3 + BankBits + RowBits + ColBits + 32,
+  localparam int unsigned TBits      = 4
+) (
+  input  logic                           clk_i,
+  input  logic                           rst_i,
+
+  input  logic [1:0]                     cfg_cas_latency_i,
+  input  logic [TBits-1:0]               cfg_t_rcd_i,
+  input  logic [TBits-1:0]               cfg_t_rp_i,
+  input  logic [TBits-1:0]               cfg_t_ras_i,
+  input  logic [TBits-1:0]               cfg_t_rc_i,
+  input  logic [TBits-1:0]               cfg_t_rrd_i,
+  input  logic [TBits-1:0]               cfg_t_wr_i,
+  input  logic [TBits-1:0]               cfg_t_rfc_i,
+  input  logic [TBits-1:0]               cfg_t_mrd_i,
+  input  logic [15:0]                    cfg_t_refi_i,
+  input  logic [15:0]                    cfg_t_init_i,
+  input  logic                           cfg_bank_map_i,
+  input  logic [BlockBits-1:0]           cfg_blocks_x_i,
+  input  logic [BlockBits-1:0]           cfg_blocks_y_i,
+
+  input  logic                           req_valid_i,
+  output logic                           req_ready_o,
+  input  logic [ReqWidth-1:0]            req_data_i,
+
+  output logic                           rsp_valid_o,
+  input  logic                           rsp_ready_i,
+  output logic [RspWidth-1:0]            rsp_data_o,
+
+  input  logic                           wr_valid_i,
+  output logic                           wr_ready_o,
+  input  logic [WrWidth-1:0]             wr_data_i,
+
+  output logic [Memories-1:0]            sd_cke_o,
+  output logic [Memories-1:0]            sd_cs_n_o,
+  output logic [Memories-1:0]            sd_ras_n_o,
+  output logic [Memories-1:0]            sd_cas_n_o,
+  output logic [Memories-1:0]            sd_we_n_o,
+  output logic [Memories*BankBits-1:0]   sd_ba_o,
+  output logic [Memories*RowBits-1:0]    sd_a_o,
+  output logic [Memories*4-1:0]          sd_dqm_o,
+  output logic [Memories*32-1:0]         sd_dq_o,
+  output logic [Memories-1:0]            sd_dq_oe_o,
+  input  logic [Memories*32-1:0]         sd_dq_i,
+
+  output logic                           ready_o,
+  output logic [Memories*32-1:0]         row_hits_o,
+  output logic [Memories*32-1:0]         row_misses_o,
+  output logic [Memories*32-1:0]         refreshes_o
+);
+
+  if (DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 || VoxelDepth < 2)
+  begin : g_bad_params
+    $error("dmvr_voxel_memory: needs DimBits 5..12, TagBits >= 1, FIFO depths >= 2");
+  end
+
+  localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + 32;
+  localparam int unsigned LocalBits   = DimBits;        // (base + 1) >> 1 < 2^DimBits
+  // The block index modulo 2^IndexBits: exact, since the layout's blocks fit the rows.
+  localparam int unsigned IndexBits   = RowBits + BankBits;
+
+  // ---- the request, behind a skid buffer ----
+  logic                 head_valid, head_take;
+  logic [ReqWidth-1:0]  head;
+  logic [TagBits-1:0]   head_tag;
+  logic [2:0]           head_parity;  // memory of the base voxel
+  logic                 wr_head_valid, wr_take;
+  logic [WrWidth-1:0]   wr_head;
+
+  dmvr_skid_buffer #(.Width(ReqWidth)) u_req (
+    .clk_i, .rst_i,
+    .in_valid_i(req_valid_i), .in_ready_o(req_ready_o), .in_data_i(req_data_i),
+    .out_valid_o(head_valid), .out_ready_i(head_take), .out_data_o(head)
+  );
+  dmvr_skid_buffer #(.Width(WrWidth)) u_wr (
+    .clk_i, .rst_i,
+    .in_valid_i(wr_valid_i), .in_ready_o(wr_ready_o), .in_data_i(wr_data_i),
+    .out_valid_o(wr_head_valid), .out_ready_i(wr_take), .out_data_o(wr_head)
+  );
+
+  assign head_tag    = head[0 +: TagBits];
+  assign head_parity = {head[TagBits + 2 * DimBits], head[TagBits + DimBits], head[TagBits]};
+
+  // ---- per memory: its word's address, the address FIFO, the controller ----
+  logic [Memories-1:0] addr_ready, voxel_valid;
+  logic [Memories*32-1:0] voxel_word;
+  logic                 tag_ready, all_addr_ready;
+  logic [2:0]           wr_memory;
+  logic [Memories-1:0]  ctrl_up;
+  logic                 tag_valid, rsp_take, out_ready;
+
+  assign wr_memory      = wr_head[2:0];
+  assign all_addr_ready = &addr_ready;
+  // A write goes first; a read needs room in all eight address FIFOs and the tag FIFO.
+  assign wr_take   = wr_head_valid && addr_ready[wr_memory];
+  assign head_take = head_valid && !wr_head_valid && all_addr_ready && tag_ready;
+
+  // The word of memory m for a sample at `base`: {column, row, bank}, LSB first. Memory m holds
+  // the neighbour base + d with d_a = m_a ^ base_a[0], at local coordinates (base_a + d_a) >> 1.
+  function automatic logic [ColBits+RowBits+BankBits-1:0] locate(
+      input logic [3*DimBits-1:0] base, input logic [2:0] m, input logic bank_map,
+      input logic [BlockBits-1:0] blocks_x, input logic [BlockBits-1:0] blocks_y);
+    logic [LocalBits-1:0] lx, ly, lz;
+    logic [BlockBits-1:0] bx, by, bz, half_x, half_y;
+    logic [2:0]           carry;
+    logic [IndexBits-1:0] index;
+    logic [BankBits-1:0]  bank;
+    logic [RowBits-1:0]   row;
+    // (base + d) >> 1 = (base >> 1) + (base[0] & d), and base[0] & d = base[0] & ~m_a.
+    carry = {base[2 * DimBits], base[DimBits], base[0]} & ~m;
+    lx = LocalBits'(base[1 +: DimBits - 1]) + LocalBits'(carry[0]);
+    ly = LocalBits'(base[DimBits + 1 +: DimBits - 1]) + LocalBits'(carry[1]);
+    lz = LocalBits'(base[2 * DimBits + 1 +: DimBits - 1]) + LocalBits'(carry[2]);
+    bx = BlockBits'(lx >> 3);
+    by = BlockBits'(ly >> 3);
+    bz = BlockBits'(lz >> 3);
+    half_x = BlockBits'(({1'b0, blocks_x} + 1'b1) >> 1);
+    half_y = BlockBits'(({1'b0, blocks_y} + 1'b1) >> 1);
+    if (!bank_map) begin
+      index = IndexBits'(bx) + IndexBits'(blocks_x) *
+              (IndexBits'(by) + IndexBits'(blocks_y) * IndexBits'(bz));
+      bank  = index[BankBits-1:0];
+      row   = RowBits'(index >> BankBits);
+    end else begin
+      index = IndexBits'(bx[BlockBits-1:1]) + IndexBits'(half_x) *
+              (IndexBits'(by[BlockBits-1:1]) + IndexBits'(half_y) * IndexBits'(bz));
+      bank  = {by[0], bx[0]};
+      row   = RowBits'(index);
+    end
+    locate = {lz[2:0], ly[2:0], lx[2:0], row, bank};
+  endfunction
+
+  for (genvar m = 0; m < Memories; m++) begin : g_memory
+    localparam logic [2:0] Index = m;
+    logic [ColBits+RowBits+BankBits-1:0] word;
+    logic [CtrlReqBits-1:0] read_req, write_req, fifo_in;
+    logic                 push, fifo_valid, ctrl_ready;
+    logic [CtrlReqBits-1:0] fifo_out;
+    logic [$clog2(AddrDepth + 1)-1:0] unused_level;
+    logic [32:0]          rsp;  // word, the controller's tag (unused)
+    logic                 unused_tag;
+
+    assign word = locate(head[TagBits +: 3 * DimBits], Index, cfg_bank_map_i, cfg_blocks_x_i,
+                         cfg_blocks_y_i);
+
+    // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
+    assign read_req  = {32'd0, 1'b0, word, 1'b0};
+    assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: 32], 1'b0,
+                        wr_head[3 + BankBits + RowBits +: ColBits],
+                        wr_head[3 + BankBits +: RowBits], wr_head[3 +: BankBits], 1'b1};
+    assign push      = (wr_take && wr_memory == Index) || head_take;
+    assign fifo_in   = wr_take ? write_req : read_req;
+
+    dmvr_fifo_sync #(.Width(CtrlReqBits), .Depth(AddrDepth)) u_addr (
+      .clk_i, .rst_i,
+      .in_valid_i(push), .in_ready_o(addr_ready[m]), .in_data_i(fifo_in),
+      .out_valid_o(fifo_valid), .out_ready_i(ctrl_ready), .out_data_o(fifo_out),
+      .level_o(unused_level)
+    );
+
+    dmvr_sdram_ctrl #(
+      .BankBits(BankBits), .RowBits(RowBits), .ColBits(ColBits), .DataBits(32), .TagBits(1),
+      .RspDepth(VoxelDepth)
+    ) u_ctrl (
+      .clk_i, .rst_i,
+      .cfg_cas_latency_i, .cfg_t_rcd_i, .cfg_t_rp_i, .cfg_t_ras_i, .cfg_t_rc_i, .cfg_t_rrd_i,
+      .cfg_t_wr_i, .cfg_t_rfc_i, .cfg_t_mrd_i, .cfg_t_refi_i, .cfg_t_init_i,
+      .req_valid_i(fifo_valid), .req_ready_o(ctrl_ready), .req_data_i(fifo_out),
+      .rsp_valid_o(voxel_valid[m]), .rsp_ready_i(rsp_take), .rsp_data_o(rsp),
+      .sd_cke_o(sd_cke_o[m]), .sd_cs_n_o(sd_cs_n_o[m]), .sd_ras_n_o(sd_ras_n_o[m]),
+      .sd_cas_n_o(sd_cas_n_o[m]), .sd_we_n_o(sd_we_n_o[m]),
+      .sd_ba_o(sd_ba_o[m * BankBits +: BankBits]), .sd_a_o(sd_a_o[m * RowBits +: RowBits]),
+      .sd_dqm_o(sd_dqm_o[m * 4 +: 4]), .sd_dq_o(sd_dq_o[m * 32 +: 32]),
+      .sd_dq_oe_o(sd_dq_oe_o[m]), .sd_dq_i(sd_dq_i[m * 32 +: 32]),
+      .ready_o(ctrl_up[m]),
+      .row_hits_o(row_hits_o[m * 32 +: 32]), .row_misses_o(row_misses_o[m * 32 +: 32]),
+      .refreshes_o(refreshes_o[m * 32 +: 32])
+    );
+    assign voxel_word[m * 32 +: 32] = rsp[32:1];
+    assign unused_tag = rsp[0];
+  end
+
+  // ---- responses: the tag and base parity in request order, the eight words permuted ----
+  logic [TagBits+2:0]     tag_out;
+  logic [$clog2(TagDepth + 1)-1:0] unused_tag_level;
+  logic [RspWidth-1:0]    response;
+
+  dmvr_fifo_sync #(.Width(TagBits + 3), .Depth(TagDepth)) u_tag (
+    .clk_i, .rst_i,
+    .in_valid_i(head_take), .in_ready_o(tag_ready), .in_data_i({head_parity, head_tag}),
+    .out_valid_o(tag_valid), .out_ready_i(rsp_take), .out_data_o(tag_out),
+    .level_o(unused_tag_level)
+  );
+
+  assign rsp_take = tag_valid && (&voxel_valid) && out_ready;
+
+  always_comb begin
+    logic [2:0] source;  // the memory holding neighbour d
+    response = '0;
+    response[0 +: TagBits] = tag_out[0 +: TagBits];
+    for (int d = 0; d < 8; d++) begin
+      source = 3'(d) ^ tag_out[TagBits +: 3];
+      response[TagBits + d * 32 +: 32] = voxel_word[32 * source +: 32];
+    end
+  end
+
+  dmvr_skid_buffer #(.Width(RspWidth)) u_rsp (
+    .clk_i, .rst_i,
+    .in_valid_i(rsp_take), .in_ready_o(out_ready), .in_data_i(response),
+    .out_valid_o(rsp_valid_o), .out_ready_i(rsp_ready_i), .out_data_o(rsp_data_o)
+  );
+
+  assign ready_o = &ctrl_up;
+
+`ifndef SYNTHESIS
+  InHold: assert property (@(posedge clk_i) disable iff (rst_i)
+            req_valid_i && !req_ready_o |=> req_valid_i && $stable(req_data_i));
+  WrHold: assert property (@(posedge clk_i) disable iff (rst_i)
+            wr_valid_i && !wr_ready_o |=> wr_valid_i && $stable(wr_data_i));
+  // A memory's word never arrives before its sample's tag (same reads, in order).
+  Aligned: assert property (@(posedge clk_i) disable iff (rst_i)
+             !tag_valid |-> voxel_valid == '0);
+`endif
+
+endmodule
+
+`default_nettype wire

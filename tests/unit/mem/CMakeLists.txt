@@ -1,0 +1,41 @@
+# The voxel memory (hdl/mem and sim/mem): the simulated SDRAM's own checks first, the RTL
+# controllers against it.
+dmvr_add_unit_test(sdram LIBRARIES dmvr_mem_sim
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sdram.cpp)
+
+# dmvr_sdram_ctrl: a memory of cubic8 (32-bit words, x8 chips in fours) and a DIMM of dimm4
+# (64-bit words), the Yosys xc7 netlist of the first, synthesis for xc7 and xcv.
+set(sdram_ctrl_src hdl/common/dmvr_skid_buffer.sv hdl/common/dmvr_fifo_sync.sv
+  hdl/mem/dmvr_sdram_ctrl.sv)
+dmvr_verilate(dmvr_rtl_mem TOP dmvr_sdram_ctrl PREFIX Vdmvr_sdram_ctrl_d32 TRACE
+  PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
+dmvr_verilate(dmvr_rtl_mem TOP dmvr_sdram_ctrl PREFIX Vdmvr_sdram_ctrl_d64 TRACE
+  PARAMS DataBits=64 SOURCES ${sdram_ctrl_src})
+set(sdram_ctrl_defs)
+if(DMVR_NETLIST_TESTS)
+  dmvr_verilate(dmvr_rtl_mem TOP dmvr_sdram_ctrl PREFIX Vdmvr_sdram_ctrl_netlist NETLIST xc7
+    PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
+  set(sdram_ctrl_defs DMVR_NETLIST)
+endif()
+dmvr_add_unit_test(dmvr_sdram_ctrl LIBRARIES dmvr_rtl_mem dmvr_mem_sim
+  DEFINITIONS ${sdram_ctrl_defs} TIMEOUT 600
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_sdram_ctrl.cpp)
+target_include_directories(test_dmvr_sdram_ctrl PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+dmvr_add_synth(dmvr_sdram_ctrl TOP dmvr_sdram_ctrl PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
+
+# dmvr_voxel_memory: cubic8, eight controllers (verilated in sim/mem for the dmvr program too),
+# its Yosys xc7 netlist, synthesis for xc7 and xcv.
+set(voxel_memory_defs)
+set(voxel_memory_libs dmvr_rtl_voxel_memory)
+if(DMVR_NETLIST_TESTS)
+  dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_netlist
+    NETLIST xc7 PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+  set(voxel_memory_defs DMVR_NETLIST)
+  list(APPEND voxel_memory_libs dmvr_rtl_mem)
+endif()
+dmvr_add_unit_test(dmvr_voxel_memory LIBRARIES ${voxel_memory_libs} dmvr_mem_sim
+  DEFINITIONS ${voxel_memory_defs} TIMEOUT 600
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_voxel_memory.cpp)
+target_include_directories(test_dmvr_voxel_memory PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+dmvr_add_synth(dmvr_voxel_memory TOP dmvr_voxel_memory PARAMS DimBits=12
+  SOURCES ${DMVR_VOXEL_MEMORY_HDL})

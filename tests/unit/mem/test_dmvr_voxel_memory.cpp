@@ -1,0 +1,172 @@
+// Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl) on eight
+// simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The volume goes in through the host
+// write port and every word reads back from the SDRAMs' rows where dmvr::VoxelLayout puts it;
+// then random samples (scattered, and walking like rays, for row hits) with random request
+// idles and response stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base,
+// in order with their tags, in CAS latency 2 and 3 and both bank maps, at volume sizes odd and
+// even, and on the Yosys xc7 netlist.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <deque>
+#include <tuple>
+#include <string>
+#include <vector>
+
+#include "Vdmvr_voxel_memory.h"
+#ifdef DMVR_NETLIST
+#include "Vdmvr_voxel_memory_netlist.h"
+#endif
+#include "dmvr/fixed/sample_address.h"
+#include "dmvr/harness/random.h"
+#include "dmvr/harness/seed.h"
+#include "dmvr/harness/watchdog.h"
+#include "dmvr/mem/sdram_voxel_memory.h"
+#include "unit_test.h"
+
+namespace {
+
+using dmvr::BankMap;
+using dmvr::Vec3i;
+using dmvr::sim::SdramMemoryConfig;
+using dmvr::sim::SdramVoxelMemory;
+
+constexpr unsigned kTagBits = 4, kDimBits = 12;  // as verilated (sim/mem/CMakeLists.txt)
+
+struct Case {
+  const char* name;
+  Vec3i dims;
+  unsigned cas_latency;
+  BankMap bank_map;
+  bool walk;  // bases walk by small steps (rays) instead of jumping anywhere
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+struct Result {
+  std::uint64_t samples = 0, row_hits = 0, row_misses = 0;
+};
+
+template <class V>
+Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfile& traffic,
+           dmvr::sim::Rng& rng) {
+  std::vector<std::uint32_t> words(static_cast<std::size_t>(c.dims[0] * c.dims[1] * c.dims[2]));
+  for (auto& w : words) w = static_cast<std::uint32_t>(rng.next());
+  const dmvr::VoxelMemory voxels{c.dims, &words};
+  SdramMemoryConfig config;
+  config.timing.t_init = 200;
+  config.cas_latency = c.cas_latency;
+  config.bank_map = c.bank_map;
+  config.t_refi = 300;  // refreshes often, so that they meet the traffic
+  SdramVoxelMemory<V> memory(name, rng.next(), voxels, config, kTagBits, kDimBits,
+                             dmvr::sim::TraceRequest::from_env(name));
+  memory.load();
+
+  // Every word written is in the SDRAM where the layout says.
+  std::uint64_t checked = 0;
+  memory.layout().for_each_word(voxels, [&](const dmvr::WordLocation& w, std::uint64_t word) {
+    if (memory.sdram(w.memory).peek(w.bank, w.row, w.column) != word) {
+      ADD_FAILURE() << "memory " << w.memory << " bank " << w.bank << " row " << w.row
+                    << " column " << w.column << " holds the wrong word";
+    }
+    ++checked;
+  });
+  EXPECT_GT(checked, 0u);
+
+  const unsigned samples = 3000;
+  std::deque<std::pair<std::uint64_t, dmvr::sim::IdealMemory::Words>> expected;
+  Vec3i base{0, 0, 0};
+  bool have = false;
+  unsigned sent = 0, tag = 0;
+  dmvr::sim::Watchdog watchdog(name, 5000);
+  watchdog.cycle(memory.cycle(), true);  // from the end of the download
+  while (sent < samples || !expected.empty()) {
+    if (!have && sent < samples && !rng.percent(traffic.idle_percent)) {
+      for (int a = 0; a < 3; ++a) {
+        const int64_t n = c.dims[a];
+        base[a] = c.walk ? std::clamp<int64_t>(base[a] + rng.below(3) - 1, 0, n - 1)
+                         : rng.below(static_cast<std::uint32_t>(n));
+      }
+      have = true;
+    }
+    const bool req_fire = have && memory.req_ready();
+    const bool rsp_ready = !rng.percent(traffic.stall_percent);
+    const bool rsp_fire = memory.rsp_valid() && rsp_ready;
+    if (rsp_fire) {
+      if (expected.empty()) dmvr::sim::fail(name, memory.cycle(), "a response without a request");
+      dmvr::sim::check_port(name, memory.cycle(), "rsp tag", memory.rsp_tag(),
+                            expected.front().first);
+      for (unsigned i = 0; i < 8; ++i) {
+        dmvr::sim::check_port(name, memory.cycle(), "rsp word", memory.rsp_words()[i],
+                              expected.front().second[i], " (neighbour " + std::to_string(i) + ")");
+      }
+      expected.pop_front();
+    }
+    if (req_fire) {
+      expected.emplace_back(tag, voxels.read_neighbours(dmvr::neighbour_box(base, c.dims)));
+      have = false;
+      ++sent;
+    }
+    memory.step(req_fire, tag, base, rsp_fire);
+    if (req_fire) tag = (tag + 1) % (1u << kTagBits);
+    watchdog.cycle(memory.cycle(), req_fire || rsp_fire);
+  }
+  Result r;
+  r.samples = samples;
+  const auto counters = memory.counters();
+  std::uint64_t columns = 0;
+  for (unsigned m = 0; m < 8; ++m) {
+    r.row_hits += counters.row_hits[m];
+    r.row_misses += counters.row_misses[m];
+    const dmvr::sim::SdramCounters& sdram = memory.sdram(m).counters();
+    EXPECT_EQ(counters.row_misses[m], sdram.activates) << "memory " << m;
+    EXPECT_GT(counters.refreshes[m], 0u) << "memory " << m;
+    EXPECT_EQ(sdram.unwritten_reads, 0u) << "memory " << m;
+    columns += sdram.read_words + sdram.write_words;
+  }
+  // Every sample reads one word of each memory; the download wrote each word once.
+  EXPECT_EQ(columns, 8 * std::uint64_t{samples} + checked);
+  EXPECT_LE(r.row_hits, columns);
+  return r;
+}
+
+struct Point {
+  const char* name;
+  Result (*run)(const std::string&, const Case&, const dmvr::sim::TrafficProfile&,
+                dmvr::sim::Rng&);
+};
+void PrintTo(const Point& p, std::ostream* os) { *os << p.name; }
+
+const std::vector<Point> kPoints = {
+    {"rtl", &run<Vdmvr_voxel_memory>},
+#ifdef DMVR_NETLIST
+    {"netlist", &run<Vdmvr_voxel_memory_netlist>},
+#endif
+};
+
+const std::vector<Case> kCases = {
+    {"odd_cl2_linear_walk", {13, 9, 6}, 2, BankMap::Linear, true},
+    {"even_cl3_linear_scatter", {16, 16, 16}, 3, BankMap::Linear, false},
+    {"wide_cl2_xy_walk", {40, 18, 5}, 2, BankMap::Xy, true},
+    {"flat_cl3_xy_scatter", {33, 2, 1}, 3, BankMap::Xy, false},
+};
+
+class VoxelMemory : public testing::TestWithParam<
+                        std::tuple<Point, Case, dmvr::sim::TrafficProfile>> {};
+
+TEST_P(VoxelMemory, SamplesReadTheirEightNeighbours) {
+  const auto& [point, c, traffic] = GetParam();
+  dmvr::sim::Rng rng(dmvr::sim::test_seed(dmvr::unit::current_test_name()));
+  const Result r = point.run(dmvr::unit::current_test_name(), c, traffic, rng);
+  EXPECT_GT(r.row_hits, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Mem, VoxelMemory,
+    testing::Combine(testing::ValuesIn(kPoints), testing::ValuesIn(kCases),
+                     testing::Values(dmvr::unit::kTrafficProfiles[0],
+                                     dmvr::unit::kTrafficProfiles[3],
+                                     dmvr::unit::kTrafficProfiles[4])),
+    dmvr::unit::ParamName());
+
+}  // namespace
