@@ -20,8 +20,9 @@
 #   library shares one build of the Verilator runtime (~13 s), so put a unit family's models,
 #   their parameter points and netlists in one library. Flags: -Wall --assert
 #   --x-assign unique --x-initial unique, the waivers in hdl/lint/verilator.vlt, generated
-#   slow-path C++ at -O0 (OPT_SLOW), fast path and runtime at -O2. Verilator runs at configure
-#   time (it must list the files it generates) and again at build time when a source changes.
+#   slow-path C++ at -O0 (OPT_SLOW), fast path and runtime at -O2 (a netlist's fast path at
+#   -O1). Verilator runs at configure time (it must list the files it generates) and again at
+#   build time when a source changes.
 #
 # dmvr_add_unit_test(<module>
 #     LIBRARIES <lib>...           verilated libraries (and anything else) to link
@@ -170,6 +171,11 @@ function(dmvr_verilate library)
     set(global_opt)
   endif()
   set_target_properties(${library} PROPERTIES DMVR_RUNTIME_FLAGS_SET TRUE)
+  # Netlists are large and run only briefly in their unit tests: -O1 compiles them faster.
+  set(opt_fast -O2)
+  if(dv_NETLIST)
+    set(opt_fast -O1)
+  endif()
   verilate(${library} ${trace_opt}
     PREFIX ${dv_PREFIX}
     TOP_MODULE ${dv_TOP}
@@ -177,7 +183,7 @@ function(dmvr_verilate library)
     INCLUDE_DIRS ${hdl_dirs}
     VERILATOR_ARGS ${dv_flags}
     OPT_SLOW -O0
-    OPT_FAST -O2
+    OPT_FAST ${opt_fast}
     ${global_opt})
 endfunction()
 
