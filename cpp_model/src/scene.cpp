@@ -165,6 +165,22 @@ void read_volume(ObjectReader r, VolumeSource& v, const std::filesystem::path& s
   auto synthetic = r.string("synthetic");
   if (file.has_value() == synthetic.has_value())
     r.fail("give exactly one of \"file\" and \"synthetic\"");
+  // An integer least..1024, or [x, y, z] of them, at `key`.
+  const auto read_dims = [&](const char* key, int least) -> std::optional<glm::ivec3> {
+    const json* size = r.take(key);
+    if (!size) return std::nullopt;
+    const std::string at = r.key_path(key);
+    const auto check = [&](const json& n) {
+      if (!n.is_number_integer() || n.get<long long>() < least || n.get<long long>() > 1024)
+        r.fail_at(at, "expected an integer in [" + std::to_string(least) +
+                          ", 1024] or an array of 3 of them");
+      return static_cast<int>(n.get<long long>());
+    };
+    if (!size->is_array()) return glm::ivec3(check(*size));
+    if (size->size() != 3) r.fail_at(at, "expected an array of 3 integers");
+    return glm::ivec3(check((*size)[0]), check((*size)[1]), check((*size)[2]));
+  };
+  v.resample = read_dims("resample", 2);
   if (file) {
     v.file = resolve_data_path(*file, scene, r.key_path("file"), r);
   } else {
@@ -173,21 +189,7 @@ void read_volume(ObjectReader r, VolumeSource& v, const std::filesystem::path& s
       r.fail_at(r.key_path("synthetic"),
                 "'" + *synthetic + "' is not one of sphere, phantom, marschner_lobb");
     v.synthetic = *synthetic;
-    if (const json* size = r.take("size")) {
-      const std::string at = r.key_path("size");
-      auto check = [&](const json& n) {
-        if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 1024)
-          r.fail_at(at, "expected an integer in [1, 1024] or an array of 3 of them");
-        return static_cast<int>(n.get<long long>());
-      };
-      if (size->is_array()) {
-        if (size->size() != 3) r.fail_at(at, "expected an array of 3 integers");
-        v.size = {check((*size)[0]), check((*size)[1]), check((*size)[2])};
-      } else {
-        int n = check(*size);
-        v.size = {n, n, n};
-      }
-    }
+    if (const auto size = read_dims("size", 1)) v.size = *size;
     r.integer("bits", v.bits, 8, 16);
     if (v.bits != 8 && v.bits != 16) r.fail_at(r.key_path("bits"), "must be 8 or 16");
   }

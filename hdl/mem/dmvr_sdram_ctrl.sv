@@ -18,7 +18,10 @@
 // data by one idle cycle on dq (the bus turnaround). cfg_* must hold while not idle; every
 // timing is in cycles, 1..15 (0 counts as 1), and cfg_t_refi_i below tRAS max.
 // Counters (wrapping, reset 0): row_misses_o counts ACTIVEs for requests, row_hits_o column
-// commands of requests that needed no ACTIVE, refreshes_o the AUTO REFRESHes after power-up.
+// commands of requests that needed no ACTIVE, refreshes_o the AUTO REFRESHes after power-up;
+// after power-up, stall_cycles_o the cycles in which a request waits at the head and gets no
+// column command (row miss, refresh, timing, no credit), refresh_cycles_o the cycles from a
+// refresh falling due to the end of its tRFC.
 `default_nettype none
 
 module dmvr_sdram_ctrl #(
@@ -72,7 +75,9 @@ module dmvr_sdram_ctrl #(
   output logic                  ready_o,
   output logic [31:0]           row_hits_o,
   output logic [31:0]           row_misses_o,
-  output logic [31:0]           refreshes_o
+  output logic [31:0]           refreshes_o,
+  output logic [31:0]           stall_cycles_o,
+  output logic [31:0]           refresh_cycles_o
 );
 
   if (BankBits < 1 || RowBits < 1 || ColBits < 1 || ColBits > 10 || TagBits < 1 ||
@@ -121,7 +126,7 @@ module dmvr_sdram_ctrl #(
   phase_e              phase_q;
   logic [15:0]         init_q, refi_q;
   logic [3:0]          init_refs_q;
-  logic                refresh_pending_q, act_for_head_q;
+  logic                refresh_pending_q, act_for_head_q, refresh_gap_q;
   logic [TBits-1:0]    gap_q, rrd_q, turn_q;
   logic [Banks-1:0]    bank_open, bank_row_hit, bank_rcd_ok, bank_pre_ok, bank_act_ok, bank_rp_ok;
   logic                issue_act, issue_pre, pre_all, issue_read, issue_write, issue_ref;
@@ -230,6 +235,7 @@ module dmvr_sdram_ctrl #(
       refi_q            <= '0;
       refresh_pending_q <= 1'b0;
       act_for_head_q    <= 1'b0;
+      refresh_gap_q     <= 1'b0;
       gap_q             <= '0;
       rrd_q             <= '0;
       turn_q            <= '0;
@@ -250,6 +256,7 @@ module dmvr_sdram_ctrl #(
       else if (refi_q != '0) refi_q <= refi_q - 16'd1;
       refresh_pending_q <= refresh_due | (refresh_pending_q & ~(issue_ref && phase_q == PhRun));
       act_for_head_q    <= issue_act | (act_for_head_q & ~head_take);
+      if (issue_ref || issue_mrs) refresh_gap_q <= issue_ref;  // whose gap_q is running
       gap_q  <= issue_ref ? less_one(cfg_t_rfc_i)
               : issue_mrs ? less_one(cfg_t_mrd_i) : less_one(gap_q);
       rrd_q  <= issue_act ? less_one(cfg_t_rrd_i) : less_one(rrd_q);
@@ -327,24 +334,33 @@ module dmvr_sdram_ctrl #(
   );
 
   // ---- counters ----
-  logic [31:0] row_hits_q, row_misses_q, refreshes_q;
-  logic        row_hit;
-  assign row_hit = head_take & ~act_for_head_q;
+  logic [31:0] row_hits_q, row_misses_q, refreshes_q, stall_cycles_q, refresh_cycles_q;
+  logic        row_hit, running, stalled, refreshing;
+  assign row_hit    = head_take & ~act_for_head_q;
+  assign running    = phase_q == PhRun;
+  assign stalled    = running & head_valid & ~head_take;
+  assign refreshing = running & (refresh_pending_q | (refresh_gap_q & (gap_q != '0)));
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
-      row_hits_q   <= '0;
-      row_misses_q <= '0;
-      refreshes_q  <= '0;
+      row_hits_q       <= '0;
+      row_misses_q     <= '0;
+      refreshes_q      <= '0;
+      stall_cycles_q   <= '0;
+      refresh_cycles_q <= '0;
     end else begin
-      row_hits_q   <= row_hits_q + 32'(row_hit);
-      row_misses_q <= row_misses_q + 32'(issue_act);
-      refreshes_q  <= refreshes_q + 32'(issue_ref && phase_q == PhRun);
+      row_hits_q       <= row_hits_q + 32'(row_hit);
+      row_misses_q     <= row_misses_q + 32'(issue_act);
+      refreshes_q      <= refreshes_q + 32'(issue_ref && running);
+      stall_cycles_q   <= stall_cycles_q + 32'(stalled);
+      refresh_cycles_q <= refresh_cycles_q + 32'(refreshing);
     end
   end
-  assign row_hits_o   = row_hits_q;
-  assign row_misses_o = row_misses_q;
-  assign refreshes_o  = refreshes_q;
-  assign ready_o      = phase_q == PhRun;
+  assign row_hits_o       = row_hits_q;
+  assign row_misses_o     = row_misses_q;
+  assign refreshes_o      = refreshes_q;
+  assign stall_cycles_o   = stall_cycles_q;
+  assign refresh_cycles_o = refresh_cycles_q;
+  assign ready_o          = running;
 
 `ifndef SYNTHESIS
   InHold: assert property (@(posedge clk_i) disable iff (rst_i)

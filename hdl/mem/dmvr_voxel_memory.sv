@@ -2,8 +2,8 @@
 //   Latency   : a sample whose eight words hit open rows leaves rsp CL + 8 cycles after its
 //               request moved; one sample per cycle while every memory hits
 //   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
-//               sd_* eight SDRAMs' pins (memory m at bits m·W), cfg_* timing and layout,
-//               per-memory counters, ready_o
+//               sd_* eight SDRAMs' pins (memory m at bits m·W), cfg_* timing, layout and
+//               the address FIFOs' limit, per-memory counters, ready_o
 //   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8: where
 //               each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
 //               dmvr::VoxelMemory::read_neighbours()
@@ -19,7 +19,10 @@
 // before a waiting read, and the host writes only while no frame runs. Per memory an address
 // FIFO (AddrDepth) before its dmvr_sdram_ctrl, whose response FIFO is the voxel FIFO
 // (VoxelDepth); a response leaves when all eight memories have the sample's word, the words
-// permuted into the order dx + 2·dy + 4·dz.
+// permuted into the order dx + 2·dy + 4·dz. A sample goes in only while every address FIFO,
+// less the word it passes on in that cycle, holds fewer than cfg_addr_limit_i words
+// (1..AddrDepth; 1 all but removes the FIFOs: the memories run nearly in step, one sample per
+// cycle while all hit).
 `default_nettype none
 
 module dmvr_voxel_memory #(
@@ -37,7 +40,8 @@ module dmvr_voxel_memory #(
   localparam int unsigned ReqWidth   = TagBits + 3 * DimBits + 4,
   localparam int unsigned RspWidth   = TagBits + 8 * 32,
   localparam int unsigned WrWidth    = 3 + BankBits + RowBits + ColBits + 32,
-  localparam int unsigned TBits      = 4
+  localparam int unsigned TBits      = 4,
+  localparam int unsigned LevelBits  = $clog2(AddrDepth + 1)
 ) (
   input  logic                           clk_i,
   input  logic                           rst_i,
@@ -56,6 +60,7 @@ module dmvr_voxel_memory #(
   input  logic                           cfg_bank_map_i,
   input  logic [BlockBits-1:0]           cfg_blocks_x_i,
   input  logic [BlockBits-1:0]           cfg_blocks_y_i,
+  input  logic [LevelBits-1:0]           cfg_addr_limit_i,
 
   input  logic                           req_valid_i,
   output logic                           req_ready_o,
@@ -84,7 +89,9 @@ module dmvr_voxel_memory #(
   output logic                           ready_o,
   output logic [Memories*32-1:0]         row_hits_o,
   output logic [Memories*32-1:0]         row_misses_o,
-  output logic [Memories*32-1:0]         refreshes_o
+  output logic [Memories*32-1:0]         refreshes_o,
+  output logic [Memories*32-1:0]         stall_cycles_o,
+  output logic [Memories*32-1:0]         refresh_cycles_o
 );
 
   if (DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 || VoxelDepth < 2)
@@ -120,7 +127,7 @@ module dmvr_voxel_memory #(
   assign head_parity = {head[TagBits + 2 * DimBits], head[TagBits + DimBits], head[TagBits]};
 
   // ---- per memory: its word's address, the address FIFO, the controller ----
-  logic [Memories-1:0] addr_ready, voxel_valid;
+  logic [Memories-1:0] addr_ready, addr_room, voxel_valid;
   logic [Memories*32-1:0] voxel_word;
   logic                 tag_ready, all_addr_ready;
   logic [2:0]           wr_memory;
@@ -128,7 +135,7 @@ module dmvr_voxel_memory #(
   logic                 tag_valid, rsp_take, out_ready;
 
   assign wr_memory      = wr_head[2:0];
-  assign all_addr_ready = &addr_ready;
+  assign all_addr_ready = &addr_room;
   // A write goes first; a read needs room in all eight address FIFOs and the tag FIFO.
   assign wr_take   = wr_head_valid && addr_ready[wr_memory];
   assign head_take = head_valid && !wr_head_valid && all_addr_ready && tag_ready;
@@ -174,7 +181,7 @@ module dmvr_voxel_memory #(
     logic [CtrlReqBits-1:0] read_req, write_req, fifo_in;
     logic                 push, fifo_valid, ctrl_ready;
     logic [CtrlReqBits-1:0] fifo_out;
-    logic [$clog2(AddrDepth + 1)-1:0] unused_level;
+    logic [LevelBits-1:0] level;
     logic [32:0]          rsp;  // word, the controller's tag (unused)
     logic                 unused_tag;
 
@@ -193,8 +200,11 @@ module dmvr_voxel_memory #(
       .clk_i, .rst_i,
       .in_valid_i(push), .in_ready_o(addr_ready[m]), .in_data_i(fifo_in),
       .out_valid_o(fifo_valid), .out_ready_i(ctrl_ready), .out_data_o(fifo_out),
-      .level_o(unused_level)
+      .level_o(level)
     );
+    // Counting the word leaving this cycle, so that a limit of 1 still takes one per cycle.
+    assign addr_room[m] = addr_ready[m] &&
+                          (level - LevelBits'(fifo_valid && ctrl_ready) < cfg_addr_limit_i);
 
     dmvr_sdram_ctrl #(
       .BankBits(BankBits), .RowBits(RowBits), .ColBits(ColBits), .DataBits(32), .TagBits(1),
@@ -212,7 +222,8 @@ module dmvr_voxel_memory #(
       .sd_dq_oe_o(sd_dq_oe_o[m]), .sd_dq_i(sd_dq_i[m * 32 +: 32]),
       .ready_o(ctrl_up[m]),
       .row_hits_o(row_hits_o[m * 32 +: 32]), .row_misses_o(row_misses_o[m * 32 +: 32]),
-      .refreshes_o(refreshes_o[m * 32 +: 32])
+      .refreshes_o(refreshes_o[m * 32 +: 32]), .stall_cycles_o(stall_cycles_o[m * 32 +: 32]),
+      .refresh_cycles_o(refresh_cycles_o[m * 32 +: 32])
     );
     assign voxel_word[m * 32 +: 32] = rsp[32:1];
     assign unused_tag = rsp[0];
@@ -255,6 +266,8 @@ module dmvr_voxel_memory #(
             req_valid_i && !req_ready_o |=> req_valid_i && $stable(req_data_i));
   WrHold: assert property (@(posedge clk_i) disable iff (rst_i)
             wr_valid_i && !wr_ready_o |=> wr_valid_i && $stable(wr_data_i));
+  AddrLimit: assert property (@(posedge clk_i) disable iff (rst_i)
+               cfg_addr_limit_i != '0 && cfg_addr_limit_i <= LevelBits'(AddrDepth));
   // A memory's word never arrives before its sample's tag (same reads, in order).
   Aligned: assert property (@(posedge clk_i) disable iff (rst_i)
              !tag_valid |-> voxel_valid == '0);

@@ -3,7 +3,8 @@
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
 //   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
-//   (ideal), --cas-latency 2|3, --bank-map linear|xy (sdram), --seed N,
+//                (ideal), --cas-latency 2|3, --bank-map linear|xy, --address-fifo N,
+//                --back-door (sdram), --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
@@ -80,11 +81,15 @@ json memory_json(const dmvr::MemoryStats& m) {
     memories.push_back({{"row_hits", u.row_hits},
                         {"row_misses", u.row_misses},
                         {"refreshes", u.refreshes},
+                        {"stall_cycles", u.stall_cycles},
+                        {"refresh_cycles", u.refresh_cycles},
                         {"bank_activates", u.bank_activates},
                         {"bank_accesses", u.bank_accesses}});
   }
   return {{"memory", "sdram"},
           {"organisation", m.organisation},
+          {"address_fifo_limit", m.address_fifo_limit},
+          {"volume_load", m.back_door ? "back_door" : "write_port"},
           {"load_cycles", m.load_cycles},
           {"memory_accesses", accesses},
           {"row_hits", hits},
@@ -127,12 +132,15 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
 struct RtlArgs {
   std::string memory = "ideal", bank_map = "linear";
   unsigned memory_latency = 8, cas_latency = 2;
-  bool memory_reorder = false;
+  unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
+  bool memory_reorder = false, back_door = false;
   std::uint64_t seed = 1;
   std::string trace, trace_window, trace_pixel;
   CLI::Option* latency_option = nullptr;
   CLI::Option* cas_option = nullptr;
   CLI::Option* bank_map_option = nullptr;
+  CLI::Option* address_fifo_option = nullptr;
+  CLI::Option* back_door_option = nullptr;
 };
 
 void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
@@ -146,6 +154,15 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
       cmd->add_option("--bank-map", args.bank_map,
                       "rtl --memory sdram: blocks to banks, linear (default) or xy")
           ->check(CLI::IsMember({"linear", "xy"}));
+  args.address_fifo_option =
+      cmd->add_option("--address-fifo", args.address_fifo,
+                      "rtl --memory sdram: words each memory's address FIFO may hold, 1..8 "
+                      "(default 8; 1 runs the memories nearly in step)")
+          ->check(CLI::Range(1u, args.address_fifo));
+  args.back_door_option = cmd->add_flag(
+      "--back-door", args.back_door,
+      "rtl --memory sdram: load the volume straight into the SDRAMs' rows (for studies), not "
+      "through the write port");
   args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
                                         "rtl: ideal memory latency in cycles (default 8)")
                             ->check(CLI::Range(1u, 100000u));
@@ -179,13 +196,18 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
                      !args.trace_pixel.empty() || args.memory_reorder ||
                      args.latency_option->count() > 0;
-  const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0;
+  const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
+                           args.address_fifo_option->count() > 0 ||
+                           args.back_door_option->count() > 0;
   if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
-    throw dmvr::Error("--memory*, --cas-latency, --bank-map and --trace* need the rtl model");
+    throw dmvr::Error(
+        "--memory*, --cas-latency, --bank-map, --address-fifo, --back-door and --trace* need the "
+        "rtl model");
   if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
     throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
   if (args.memory == "ideal" && sdram_given)
-    throw dmvr::Error("--cas-latency and --bank-map are for --memory sdram");
+    throw dmvr::Error(
+        "--cas-latency, --bank-map, --address-fifo and --back-door are for --memory sdram");
   if ((!args.trace_window.empty() || !args.trace_pixel.empty()) && args.trace.empty())
     throw dmvr::Error("--trace-window and --trace-pixel need --trace FILE.fst");
   if (!args.trace_window.empty() && !args.trace_pixel.empty())
@@ -197,6 +219,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   o.memory_reorder = args.memory_reorder;
   o.cas_latency = args.cas_latency;
   o.xy_bank_map = args.bank_map == "xy";
+  o.address_fifo_limit = args.address_fifo;
+  o.back_door = args.back_door;
   o.seed = args.seed;
   o.trace_file = args.trace;
   if (!args.trace.empty()) check_writable_location(args.trace, "trace");

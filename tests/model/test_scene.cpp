@@ -1,12 +1,14 @@
 // Scene validation: every example scene parses; every kind of mistake names its key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "dmvr/error.h"
 #include "dmvr/scene.h"
+#include "dmvr/scene_volume.h"
 
 namespace {
 
@@ -147,6 +149,8 @@ TEST(Scene, EveryMistakeNamesItsKey) {
       {R"({"volume": {"synthetic": "sphere", "size": 0}})", {"volume.size"}},
       {R"({"volume": {"synthetic": "sphere", "size": [4, 4]}})", {"volume.size"}},
       {R"({"volume": {"synthetic": "sphere", "bits": 12}})", {"volume.bits"}},
+      {R"({"volume": {"synthetic": "sphere", "resample": 1}})", {"volume.resample", "[2, 1024]"}},
+      {R"({"volume": {"synthetic": "sphere", "resample": [8, 8, 2000]}})", {"volume.resample"}},
       {R"({"volume": {"synthetic": "sphere", "gradient": "magic"}})", {"volume.gradient", "magic"}},
       {R"({"volume": {"synthetic": "sphere", "file": "a.nhdr"}})", {"volume", "exactly one"}},
   };
@@ -158,6 +162,37 @@ TEST(Scene, EveryMistakeNamesItsKey) {
   }
   EXPECT_NE(error_of(json::array()).find("JSON object"), std::string::npos);
   EXPECT_NE(error_of(json::object()).find("volume"), std::string::npos);
+}
+
+// volume.resample: the same box on the new grid; a linear field stays linear.
+TEST(Scene, ResampleKeepsTheBoxAndInterpolatesTrilinearly) {
+  const dmvr::Scene s = dmvr::parse_scene(
+      with(json::parse(R"({"volume": {"resample": [9, 5, 3]}})")), "t.json");
+  ASSERT_TRUE(s.volume.resample);
+  EXPECT_EQ(*s.volume.resample, glm::ivec3(9, 5, 3));
+  EXPECT_EQ(*dmvr::parse_scene(with(json::parse(R"({"volume": {"resample": 7}})")), "t.json")
+                 .volume.resample,
+            glm::ivec3(7));
+
+  dmvr::Volume v;
+  v.dims = {5, 3, 2};
+  v.spacing = {1.0, 2.0, 0.5};
+  v.bits = 16;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 5; ++x) v.voxels.push_back(static_cast<uint16_t>(100 * x + 30 * y + 7 * z));
+  const dmvr::Volume r = dmvr::resample_volume(v, {9, 5, 3});
+  EXPECT_EQ(r.bits, 16);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_DOUBLE_EQ(r.spacing[a] * (r.dims[a] - 1), v.spacing[a] * (v.dims[a] - 1)) << a;
+  // Source voxel i sits at output 2i on x and y, 2i on z: the field there is the source's,
+  // and in between the mean of its neighbours (linear), rounded.
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 9; ++x)
+        EXPECT_EQ(r.at(x, y, z), std::lround(50.0 * x + 15.0 * y + 3.5 * z)) << x << y << z;
+  // Onto its own grid, the identity.
+  EXPECT_EQ(dmvr::resample_volume(v, v.dims).voxels, v.voxels);
 }
 
 TEST(Scene, VolumePathsResolveBesideTheSceneThenInDmvrData) {

@@ -5,7 +5,8 @@ target_link_libraries(dmvr_system_tests PRIVATE dmvr_model dmvr_rpu_sim GTest::g
 target_compile_definitions(dmvr_system_tests PRIVATE
   DMVR_BIN="$<TARGET_FILE:dmvr>"
   DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"
-  DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets")
+  DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets"
+  DMVR_SCRIPTS="${CMAKE_SOURCE_DIR}/scripts")
 add_dependencies(dmvr_system_tests dmvr)
 gtest_discover_tests(dmvr_system_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 600 LABELS system)
 

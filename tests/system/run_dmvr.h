@@ -16,8 +16,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-inline CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(DMVR_BIN) + " " + args + " 2>&1";
+// A shell command line, its stderr with its stdout.
+inline CommandResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CommandResult r{-1, {}};
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -26,6 +27,10 @@ inline CommandResult run(const std::string& args) {
   const int status = pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline CommandResult run(const std::string& args) {
+  return run_command(std::string(DMVR_BIN) + " " + args);
 }
 
 // A fixture with an empty directory of its own (dmvr_<suite>_<test> in the temporary

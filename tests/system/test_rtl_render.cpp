@@ -74,8 +74,8 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 
 // The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs, the volume downloaded through
 // its write port) changes time, never results: every example scene equal to the fixed model in
-// both configurations (CAS latency 2 with the linear bank map, 3 with the xy one), with every
-// SDRAM rule checked on the way.
+// both configurations (CAS latency 2 with the linear bank map and full address FIFOs; 3 with the
+// xy one and address FIFOs of one word), with every SDRAM rule checked on the way.
 TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
@@ -93,6 +93,7 @@ TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
       options.sdram = true;
       options.cas_latency = second ? 3 : 2;
       options.xy_bank_map = second;
+      options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
       const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
       ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
       const dmvr::HardwareStats& hw = *rtl.stats.hardware;
@@ -157,10 +158,12 @@ TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
                                      " --memory sdram --cas-latency 3 --stats " +
                                      (dir_ / "stats.json").string());
   ASSERT_EQ(sdram.status, 0) << sdram.output;
-  std::ifstream a(dir_ / "ideal.png", std::ios::binary), b(dir_ / "sdram.png", std::ios::binary);
-  EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {},
-                         std::istreambuf_iterator<char>(b), {}))
-      << "the sdram image differs from the ideal memory's";
+  const auto as_ideal = [&](const std::string& image) {
+    std::ifstream a(dir_ / "ideal.png", std::ios::binary), b(dir_ / image, std::ios::binary);
+    return std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b),
+                      {});
+  };
+  EXPECT_TRUE(as_ideal("sdram.png")) << "the sdram image differs from the ideal memory's";
   nlohmann::json stats;
   std::ifstream(dir_ / "stats.json") >> stats;
   EXPECT_EQ(stats["memory"], "sdram");
@@ -171,13 +174,32 @@ TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
   EXPECT_LE(ratio, 1.0);
   EXPECT_TRUE(stats["cache_hit_ratio"].is_null());
   EXPECT_GT(stats["frames_per_second_at_100mhz"].get<double>(), 0.0);
+  EXPECT_EQ(stats["volume_load"], "write_port");
   EXPECT_GT(stats["load_cycles"].get<double>(), 0.0);
+  EXPECT_EQ(stats["address_fifo_limit"], 8);
+  const std::uint64_t cycles = stats["cycles"].get<std::uint64_t>();
   std::uint64_t accesses = 0;
   for (const auto& m : stats["memories"]) {
     ASSERT_EQ(m["bank_accesses"].size(), 4u);
     for (const auto& a : m["bank_accesses"]) accesses += a.get<std::uint64_t>();
+    // A refresh holds its memory for tRFC (7) cycles at least.
+    EXPECT_GE(m["refresh_cycles"].get<std::uint64_t>(), 7 * m["refreshes"].get<std::uint64_t>());
+    EXPECT_LT(m["stall_cycles"].get<std::uint64_t>(), cycles);
   }
   EXPECT_EQ(accesses, stats["memory_accesses"].get<std::uint64_t>());
+
+  // Address FIFOs of one word, the volume by the back door: the same image, no faster.
+  const auto step = dmvr::test::run(base + (dir_ / "step.png").string() +
+                                    " --memory sdram --cas-latency 3 --address-fifo 1 "
+                                    "--back-door --stats " + (dir_ / "step.json").string());
+  ASSERT_EQ(step.status, 0) << step.output;
+  EXPECT_TRUE(as_ideal("step.png"));
+  nlohmann::json step_stats;
+  std::ifstream(dir_ / "step.json") >> step_stats;
+  EXPECT_EQ(step_stats["address_fifo_limit"], 1);
+  EXPECT_EQ(step_stats["volume_load"], "back_door");
+  EXPECT_EQ(step_stats["load_cycles"], 0);
+  EXPECT_GE(step_stats["cycles"].get<std::uint64_t>(), cycles);
 }
 
 TEST_F(RtlCli, CompareReportsRtlIdenticalToFixed) {
@@ -225,6 +247,8 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model rtl --memory sdram --memory-reorder -o " + out,
        "are for --memory ideal"},
       {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
+      {"render " + scene + " --model rtl --address-fifo 2 -o " + out, "are for --memory sdram"},
+      {"render " + scene + " --model rtl --back-door -o " + out, "are for --memory sdram"},
   };
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
@@ -237,13 +261,47 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
   for (const std::string& args :
        {"render " + scene + " --model rtl --memory sdram --cas-latency 4 -o " + out,
         "render " + scene + " --model rtl --memory dram -o " + out,
-        "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out}) {
+        "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out,
+        "render " + scene + " --model rtl --memory sdram --address-fifo 0 -o " + out,
+        "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out}) {
     SCOPED_TRACE(args);
     const auto r = dmvr::test::run(args);
     EXPECT_NE(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("not in {"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("not in "), std::string::npos) << r.output;  // set or range
     EXPECT_FALSE(fs::exists(out));
   }
+}
+
+// The chapter 5 study script on a tiny run: two views, two memories, one volume; its tables and
+// charts appear, every point is a CSV row, the SDRAM's image is the ideal memory's, and a second
+// run renders nothing (resumed).
+class MemoryStudy : public dmvr::test::TempDirTest {};
+
+TEST_F(MemoryStudy, TinyRunWritesTablesAndResumes) {
+  const std::string cmd = "DMVR_BIN=" DMVR_BIN " DMVR_DATA=" DMVR_SHARED_DATA
+                          " python3 " DMVR_SCRIPTS "/memory-study --out " + dir_.string() +
+                          " --size 10 --views 2 --volumes neghip --memories ideal,cubic8_xy";
+  const auto first = dmvr::test::run_command(cmd);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("4 points, 0 already"), std::string::npos) << first.output;
+  std::ifstream csv(dir_ / "memory-study" / "results.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0].rfind("volume,view,memory,cycles,", 0), 0u) << lines[0];
+  std::ifstream md(dir_ / "memory-study.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("| `cubic8_xy` | 2 |"), std::string::npos) << text;
+  EXPECT_EQ(text.find("**no**"), std::string::npos) << "an image differs from the ideal's";
+  EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "page_hits.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "speed.svg"));
+
+  const auto again = dmvr::test::run_command(cmd);
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("4 points, 4 already"), std::string::npos) << again.output;
+  const auto bad = dmvr::test::run_command(cmd + ",cubic9");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("unknown memory 'cubic9'"), std::string::npos) << bad.output;
 }
 
 }  // namespace

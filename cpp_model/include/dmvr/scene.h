@@ -23,6 +23,7 @@ struct VolumeSource {
   std::string synthetic;               // "sphere", "phantom", "marschner_lobb" or empty
   glm::ivec3 size{64, 64, 64};         // synthetic only
   int bits = 8;                        // synthetic only
+  std::optional<glm::ivec3> resample;  // trilinear onto this grid over the same box
   GradientFilter gradient = GradientFilter::central;
 };
 

@@ -157,21 +157,27 @@ void with_memory(const VoxelMemory& voxels, const RtlOptions& options, F&& f) {
   sim::SdramMemoryConfig config;
   config.cas_latency = options.cas_latency;
   config.bank_map = options.xy_bank_map ? BankMap::Xy : BankMap::Linear;
+  config.address_fifo_limit = options.address_fifo_limit;
+  config.back_door = options.back_door;
   SdramMemory memory("dmvr_voxel_memory", rng.next(), voxels, config, kTagBits, kMemoryDimBits);
   memory.load();
   memory.start_frame();
   f(memory);
 }
 
+static_assert(RtlOptions{}.address_fifo_limit == sim::kAddressFifoDepth);
+
 // The memory's counts since start_frame().
 MemoryStats frame_memory_stats(const SdramMemory& memory) {
   MemoryStats stats;
   stats.organisation = to_string(MemoryOrganisation::Cubic8);
+  stats.address_fifo_limit = memory.config().address_fifo_limit;
+  stats.back_door = memory.config().back_door;
   const sim::SdramMemoryCounters c = memory.frame_counters();
   stats.load_cycles = c.load_cycles;
   for (unsigned m = 0; m < SdramMemory::kMemories; ++m) {
-    stats.memories.push_back({c.row_hits[m], c.row_misses[m], c.refreshes[m],
-                              c.bank_activates[m], c.bank_accesses[m]});
+    stats.memories.push_back({c.row_hits[m], c.row_misses[m], c.refreshes[m], c.stall_cycles[m],
+                              c.refresh_cycles[m], c.bank_activates[m], c.bank_accesses[m]});
   }
   return stats;
 }

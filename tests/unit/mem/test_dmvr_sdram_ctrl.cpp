@@ -2,8 +2,8 @@
 // every edge: a violation fails the test naming cycle, bank, row and rule). Random requests with
 // random source idles and response stalls, in CAS latency 2 and 3 and at random legal timings;
 // every read returns the word last written there in request order (a shadow memory); the
-// controller's row-hit, row-miss and refresh counters against the command stream seen on the
-// pins; many refresh periods and the retention check; a row-hit stream at one per cycle; at the
+// controller's row-hit, row-miss, refresh, stall-cycle and refresh-cycle counters against the
+// command stream seen on the pins; many refresh periods and the retention check; a row-hit stream at one per cycle; at the
 // 32- and 64-bit points and on the Yosys xc7 netlist.
 #include <gtest/gtest.h>
 
@@ -57,6 +57,7 @@ struct Scenario {
 
 struct Outcome {
   std::uint64_t cycles = 0, reads = 0, row_hits = 0, row_misses = 0, refreshes = 0;
+  std::uint64_t stall_cycles = 0, refresh_cycles = 0;
 };
 
 // Runs the scenario on model V (data width data_bits); fails the test on any mismatch.
@@ -88,6 +89,13 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
   // request; it was a hit when no ACTIVE went out since the previous column command.
   std::uint64_t ref_hits = 0, ref_misses = 0, ref_refreshes = 0;
   bool activated = false;
+  // Stall cycles: after power-up (ready_o), a request accepted and without its column command
+  // in that cycle (which the pins show one cycle later). Refresh cycles: from each refresh
+  // falling due (every t_refi cycles after the MODE REGISTER SET) to the end of its tRFC.
+  std::uint64_t ref_stalls = 0, accepted = 0, columns = 0;
+  bool was_waiting = false;
+  std::uint64_t mode_set_at = 0;
+  std::vector<std::uint64_t> refresh_issued_at;
   dmvr::sim::Watchdog watchdog(name, 20000);
   Outcome out;
   std::uint64_t moved_at = 0;
@@ -118,18 +126,24 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
     sim.eval();
 
     const SdramPins pins = dmvr::sim::sdram_pins(d, 0, data_bits);
+    const unsigned code = (pins.ras_n << 2) | (pins.cas_n << 1) | pins.we_n;
+    const bool column = !pins.cs_n && (code == 5 || code == 4);  // READ, WRITE
+    if (!pins.cs_n && code == 0) mode_set_at = sim.cycle() - 1;
     if (!pins.cs_n && sdram.initialised()) {
-      const unsigned code = (pins.ras_n << 2) | (pins.cas_n << 1) | pins.we_n;
       if (code == 3) {  // ACTIVE
         activated = true;
         ++ref_misses;
-      } else if (code == 5 || code == 4) {  // READ, WRITE
+      } else if (column) {
         ref_hits += !activated;
         activated = false;
       } else if (code == 1) {
         ++ref_refreshes;
+        refresh_issued_at.push_back(sim.cycle() - 1);
       }
     }
+    ref_stalls += was_waiting && !column;
+    columns += column;
+    was_waiting = d.ready_o && accepted > columns;
 
     const bool req_fire = d.req_valid_i && d.req_ready_o;
     const bool rsp_fire = d.rsp_valid_o && d.rsp_ready_i;
@@ -153,6 +167,7 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
       }
       have = false;
       ++sent;
+      ++accepted;
     }
     sdram.clock(pins);  // throws SdramViolation at the first broken rule
     sim.rising_edge();
@@ -163,7 +178,20 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
   out.row_hits = d.row_hits_o;
   out.row_misses = d.row_misses_o;
   out.refreshes = d.refreshes_o;
+  out.stall_cycles = d.stall_cycles_o;
+  out.refresh_cycles = d.refresh_cycles_o;
+  // The counters hold cycles 0 .. last; refresh k falls due at mode_set_at + k·t_refi.
+  const std::uint64_t last = sim.cycle() - 1, rfc_gap = std::max(t.t_rfc, 1u) - 1;
+  std::uint64_t ref_refresh_cycles = 0;
+  for (std::uint64_t k = 1, due = mode_set_at + sc.t_refi; due < last; ++k, due += sc.t_refi) {
+    const std::uint64_t end = k <= refresh_issued_at.size()
+                                  ? std::min(refresh_issued_at[k - 1] + rfc_gap, last)
+                                  : last;
+    ref_refresh_cycles += end - due;
+  }
   EXPECT_TRUE(d.ready_o);
+  EXPECT_EQ(out.stall_cycles, ref_stalls) << name;
+  EXPECT_EQ(out.refresh_cycles, ref_refresh_cycles) << name;
   EXPECT_EQ(out.row_misses, ref_misses) << name;
   EXPECT_EQ(out.row_hits, ref_hits) << name;
   EXPECT_EQ(out.refreshes, ref_refreshes) << name;
@@ -290,6 +318,8 @@ TEST_P(SdramCtrlPoint, RowHitsAtOnePerCycle) {
   const Outcome o = point.run(dmvr::unit::current_test_name(), point.data_bits, sc, rng);
   EXPECT_EQ(o.row_misses, 1u);
   EXPECT_EQ(o.row_hits, sc.requests - 1);
+  EXPECT_LE(o.stall_cycles, sc.timing.t_rcd + 1) << "only the first request waits: ACTIVE, tRCD";
+  EXPECT_EQ(o.refresh_cycles, 0u);
   // Power-up, one ACTIVE and the read latency around 2000 back-to-back reads.
   EXPECT_LE(o.cycles, sc.timing.t_init + 40 + sc.requests);
 }
@@ -306,6 +336,8 @@ TEST_P(SdramCtrlPoint, EveryRequestAMiss) {
   const Outcome o = point.run(dmvr::unit::current_test_name(), point.data_bits, sc, rng);
   EXPECT_GE(o.row_misses, 990u);
   EXPECT_GE(o.cycles, 990u * sc.timing.t_rc);
+  // A miss waits at the head through its PRECHARGE, tRP, its ACTIVE and tRCD.
+  EXPECT_GE(o.stall_cycles, 990u * (sc.timing.t_rp + sc.timing.t_rcd));
 }
 
 INSTANTIATE_TEST_SUITE_P(Sdram, SdramCtrlPoint, testing::ValuesIn(kPoints),

@@ -3,8 +3,8 @@
 // write port and every word reads back from the SDRAMs' rows where dmvr::VoxelLayout puts it;
 // then random samples (scattered, and walking like rays, for row hits) with random request
 // idles and response stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base,
-// in order with their tags, in CAS latency 2 and 3 and both bank maps, at volume sizes odd and
-// even, and on the Yosys xc7 netlist.
+// in order with their tags, in CAS latency 2 and 3, both bank maps and address FIFO limits of 1,
+// 3 and 8 words, at volume sizes odd and even, and on the Yosys xc7 netlist.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -40,6 +40,7 @@ struct Case {
   unsigned cas_latency;
   BankMap bank_map;
   bool walk;  // bases walk by small steps (rays) instead of jumping anywhere
+  unsigned address_fifo_limit;
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -58,6 +59,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   config.cas_latency = c.cas_latency;
   config.bank_map = c.bank_map;
   config.t_refi = 300;  // refreshes often, so that they meet the traffic
+  config.address_fifo_limit = c.address_fifo_limit;
   SdramVoxelMemory<V> memory(name, rng.next(), voxels, config, kTagBits, kDimBits,
                              dmvr::sim::TraceRequest::from_env(name));
   memory.load();
@@ -121,6 +123,9 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     const dmvr::sim::SdramCounters& sdram = memory.sdram(m).counters();
     EXPECT_EQ(counters.row_misses[m], sdram.activates) << "memory " << m;
     EXPECT_GT(counters.refreshes[m], 0u) << "memory " << m;
+    EXPECT_GE(counters.refresh_cycles[m], config.timing.t_rfc * counters.refreshes[m])
+        << "memory " << m;
+    EXPECT_LT(counters.stall_cycles[m], memory.cycle()) << "memory " << m;
     EXPECT_EQ(sdram.unwritten_reads, 0u) << "memory " << m;
     columns += sdram.read_words + sdram.write_words;
   }
@@ -145,10 +150,10 @@ const std::vector<Point> kPoints = {
 };
 
 const std::vector<Case> kCases = {
-    {"odd_cl2_linear_walk", {13, 9, 6}, 2, BankMap::Linear, true},
-    {"even_cl3_linear_scatter", {16, 16, 16}, 3, BankMap::Linear, false},
-    {"wide_cl2_xy_walk", {40, 18, 5}, 2, BankMap::Xy, true},
-    {"flat_cl3_xy_scatter", {33, 2, 1}, 3, BankMap::Xy, false},
+    {"odd_cl2_linear_walk", {13, 9, 6}, 2, BankMap::Linear, true, 8},
+    {"even_cl3_linear_scatter_fifo1", {16, 16, 16}, 3, BankMap::Linear, false, 1},
+    {"wide_cl2_xy_walk_fifo3", {40, 18, 5}, 2, BankMap::Xy, true, 3},
+    {"flat_cl3_xy_scatter", {33, 2, 1}, 3, BankMap::Xy, false, 8},
 };
 
 class VoxelMemory : public testing::TestWithParam<

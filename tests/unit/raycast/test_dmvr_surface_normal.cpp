@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
@@ -365,6 +366,16 @@ TEST_P(NormalPoint, Corners) {
         b.side = bench.rng.bits(l.side);
         beats.push_back(b);
       }
+  // Sums of squares that carry into bit 24 of the DSP48E1 ALU: Verilator once missed that carry
+  // in the netlist's cascaded DSPs (fixed by split_var in fpga/yosys/netlist.vlt).
+  for (const auto& g : {std::array<int64_t, 3>{-8529, 8846, 21027}, {5859, 20867, -14883},
+                        {28930, 1384, 18951}, {-1855, 20803, 15081}}) {
+    if (std::max({std::abs(g[0]), std::abs(g[1]), std::abs(g[2])}) > hi) continue;
+    Beat b;
+    for (unsigned a = 0; a < 3; ++a) b.g[a] = g[a];
+    b.side = bench.rng.bits(l.side);
+    beats.push_back(b);
+  }
   const StreamLog log =
       run(*bench.dut, bench.label, bench.rng, l, beats, {"idle30_stall30", 30, 30});
   std::cout << bench.label << ": " << log.out_at.size() << " beats compared\n";

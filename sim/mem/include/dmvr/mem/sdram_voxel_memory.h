@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dmvr/error.h"
 #include "dmvr/fixed/pipeline.h"
 #include "dmvr/fixed/voxel_layout.h"
 #include "dmvr/harness/ideal_memory.h"
@@ -25,17 +26,21 @@
 
 namespace dmvr::sim {
 
+constexpr unsigned kAddressFifoDepth = 8;  // dmvr_voxel_memory's AddrDepth (its default)
+
 struct SdramMemoryConfig {
   SdramTiming timing;              // the parts' and the controllers' timing registers
   unsigned cas_latency = 2;
   unsigned t_refi = 1562;          // cycles between refreshes: 64 ms / 4096 rows at 100 MHz
   BankMap bank_map = BankMap::Linear;
+  unsigned address_fifo_limit = kAddressFifoDepth;  // cfg_addr_limit_i: 1..kAddressFifoDepth
   bool back_door = false;
 };
 
 // Per memory: the controller's counters, and per bank the SDRAM's ACTIVEs and column accesses.
 struct SdramMemoryCounters {
-  std::array<std::uint64_t, 8> row_hits{}, row_misses{}, refreshes{};
+  std::array<std::uint64_t, 8> row_hits{}, row_misses{}, refreshes{}, stall_cycles{},
+      refresh_cycles{};
   std::array<std::vector<std::uint64_t>, 8> bank_activates, bank_accesses;
   std::uint64_t load_cycles = 0;   // from the first write to the last in its SDRAM
 };
@@ -95,6 +100,11 @@ class SdramVoxelMemory {
     d.cfg_bank_map_i = config.bank_map == BankMap::Xy;
     d.cfg_blocks_x_i = static_cast<unsigned>(layout_.blocks()[0]);
     d.cfg_blocks_y_i = static_cast<unsigned>(layout_.blocks()[1]);
+    if (config.address_fifo_limit < 1 || config.address_fifo_limit > kAddressFifoDepth) {
+      throw Error("address FIFO limit " + std::to_string(config.address_fifo_limit) +
+                  ": must be 1.." + std::to_string(kAddressFifoDepth));
+    }
+    d.cfg_addr_limit_i = config.address_fifo_limit;
     d.req_valid_i = 0;
     d.rsp_ready_i = 0;
     d.wr_valid_i = 0;
@@ -178,6 +188,8 @@ class SdramVoxelMemory {
       c.row_hits[m] = port_bits(d.row_hits_o, 32 * m, 32);
       c.row_misses[m] = port_bits(d.row_misses_o, 32 * m, 32);
       c.refreshes[m] = port_bits(d.refreshes_o, 32 * m, 32);
+      c.stall_cycles[m] = port_bits(d.stall_cycles_o, 32 * m, 32);
+      c.refresh_cycles[m] = port_bits(d.refresh_cycles_o, 32 * m, 32);
       c.bank_activates[m] = sdrams_[m]->counters().bank_activates;
       c.bank_accesses[m] = sdrams_[m]->counters().bank_columns;
     }
@@ -194,6 +206,8 @@ class SdramVoxelMemory {
       c.row_hits[m] = since(c.row_hits[m], frame_start_.row_hits[m]);
       c.row_misses[m] = since(c.row_misses[m], frame_start_.row_misses[m]);
       c.refreshes[m] = since(c.refreshes[m], frame_start_.refreshes[m]);
+      c.stall_cycles[m] = since(c.stall_cycles[m], frame_start_.stall_cycles[m]);
+      c.refresh_cycles[m] = since(c.refresh_cycles[m], frame_start_.refresh_cycles[m]);
       for (std::size_t b = 0; b < c.bank_activates[m].size(); ++b) {
         c.bank_activates[m][b] -= frame_start_.bank_activates[m][b];
         c.bank_accesses[m][b] -= frame_start_.bank_accesses[m][b];
@@ -203,6 +217,7 @@ class SdramVoxelMemory {
   }
   const Sdram& sdram(unsigned m) const { return *sdrams_.at(m); }
   const VoxelLayout& layout() const { return layout_; }
+  const SdramMemoryConfig& config() const { return config_; }
   std::uint64_t cycle() const { return sim_.cycle(); }
 
  private:

@@ -26,6 +26,8 @@ struct RtlOptions {
   bool memory_reorder = false;     // ideal memory: responses in random order
   unsigned cas_latency = 2;        // sdram: 2 or 3
   bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
+  unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
+  bool back_door = false;          // sdram: the volume into the SDRAMs' rows, not through wr_*
   std::uint64_t seed = 1;          // reordering and the RTL's random initial values
   // FST trace: of the cycles [trace_start, trace_end), or, with trace_pixel_x >= 0, of the
   // cycles from the caster's start of that pixel's ray to its pixel out (found by a first,
