@@ -34,3 +34,19 @@ dmvr_add_synth(dmvr_rpu TOP dmvr_rpu SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${DMVR_RP
 # The longest tests (Virtex synthesis of the whole RPU takes minutes): ctest starts them first,
 # so they overlap the rest of the suite.
 set_tests_properties(synth_xcv_dmvr_rpu synth_xc7_dmvr_rpu PROPERTIES COST 10000)
+
+# The wrappers for FPGA tops (fpga/xilinx): lint, and synthesis with I/O pads for both
+# families, where every dq bit must become an IOBUF.
+add_test(NAME lint_fpga_wrappers
+  COMMAND ${DMVR_VERILATOR} --lint-only -Wall ${CMAKE_SOURCE_DIR}/hdl/lint/verilator.vlt
+          ${CMAKE_SOURCE_DIR}/fpga/xilinx/dmvr_sdram_pads.sv --top-module dmvr_sdram_pads)
+set_tests_properties(lint_fpga_wrappers PROPERTIES TIMEOUT 300 LABELS lint)
+foreach(family xc7 xcv)
+  set(script ${CMAKE_BINARY_DIR}/fpga/yosys/dmvr_sdram_pads.${family}.ys)
+  file(WRITE ${script}
+    "read_verilog -sv ${CMAKE_SOURCE_DIR}/fpga/xilinx/dmvr_sdram_pads.sv\n"
+    "synth_xilinx -family ${family} -top dmvr_sdram_pads\n"
+    "select -assert-count 32 t:IOBUF\n")
+  add_test(NAME synth_pads_${family}_dmvr_sdram_pads COMMAND ${DMVR_YOSYS} -q -s ${script})
+  set_tests_properties(synth_pads_${family}_dmvr_sdram_pads PROPERTIES TIMEOUT 300 LABELS synth)
+endforeach()

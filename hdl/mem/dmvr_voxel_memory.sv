@@ -140,39 +140,70 @@ module dmvr_voxel_memory #(
   assign wr_take   = wr_head_valid && addr_ready[wr_memory];
   assign head_take = head_valid && !wr_head_valid && all_addr_ready && tag_ready;
 
-  // The word of memory m for a sample at `base`: {column, row, bank}, LSB first. Memory m holds
-  // the neighbour base + d with d_a = m_a ^ base_a[0], at local coordinates (base_a + d_a) >> 1.
-  function automatic logic [ColBits+RowBits+BankBits-1:0] locate(
-      input logic [3*DimBits-1:0] base, input logic [2:0] m, input logic bank_map,
-      input logic [BlockBits-1:0] blocks_x, input logic [BlockBits-1:0] blocks_y);
-    logic [LocalBits-1:0] lx, ly, lz;
-    logic [BlockBits-1:0] bx, by, bz, half_x, half_y;
-    logic [2:0]           carry;
-    logic [IndexBits-1:0] index;
-    logic [BankBits-1:0]  bank;
-    logic [RowBits-1:0]   row;
-    // (base + d) >> 1 = (base >> 1) + (base[0] & d), and base[0] & d = base[0] & ~m_a.
-    carry = {base[2 * DimBits], base[DimBits], base[0]} & ~m;
-    lx = LocalBits'(base[1 +: DimBits - 1]) + LocalBits'(carry[0]);
-    ly = LocalBits'(base[DimBits + 1 +: DimBits - 1]) + LocalBits'(carry[1]);
-    lz = LocalBits'(base[2 * DimBits + 1 +: DimBits - 1]) + LocalBits'(carry[2]);
-    bx = BlockBits'(lx >> 3);
-    by = BlockBits'(ly >> 3);
-    bz = BlockBits'(lz >> 3);
-    half_x = BlockBits'(({1'b0, blocks_x} + 1'b1) >> 1);
-    half_y = BlockBits'(({1'b0, blocks_y} + 1'b1) >> 1);
-    if (!bank_map) begin
-      index = IndexBits'(bx) + IndexBits'(blocks_x) *
-              (IndexBits'(by) + IndexBits'(blocks_y) * IndexBits'(bz));
-      bank  = index[BankBits-1:0];
-      row   = RowBits'(index >> BankBits);
-    end else begin
-      index = IndexBits'(bx[BlockBits-1:1]) + IndexBits'(half_x) *
-              (IndexBits'(by[BlockBits-1:1]) + IndexBits'(half_y) * IndexBits'(bz));
-      bank  = {by[0], bx[0]};
-      row   = RowBits'(index);
+  // ---- the word's address ----
+  // Memory m holds the neighbour base + d with d_a = m_a ^ base_a[0], at local coordinate
+  // (base_a + d_a) >> 1 = L_a + c_a, where L_a = base_a >> 1 and c_a = base_a[0] & ~m_a. Its
+  // block is B_a + k_a, B_a = L_a >> 3 and k_a = c_a when L_a ends in 7 (the carry crosses a
+  // block). The block index is linear in the block coordinates, so its products are taken once,
+  // at B, for all eight memories; a memory's k adds the steps.
+  //   linear map: i = bx + X·by + XY·bz (X, Y = cfg_blocks_x/y, XY = X·Y);
+  //   xy map: i = (bx >> 1) + hx·(by >> 1) + hxy·bz (hx = (X + 1) >> 1, hy alike, hxy = hx·hy).
+  logic [8:0]             head_low;    // L & 7 per axis, x lowest
+  logic [3*BlockBits-1:0] head_block;  // B
+  logic [2:0]             head_edge;   // L_a & 7 == 7
+  logic [BlockBits-1:0]   half_x, half_y;
+  logic [IndexBits-1:0]   step_y, step_z, term_x, term_y, term_z;
+
+  always_comb begin
+    logic [LocalBits-1:0] l;
+    for (int a = 0; a < 3; a++) begin
+      l = LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
+      head_low[a * 3 +: 3] = l[2:0];
+      head_block[a * BlockBits +: BlockBits] = BlockBits'(l >> 3);
+      head_edge[a] = &l[2:0];
     end
-    locate = {lz[2:0], ly[2:0], lx[2:0], row, bank};
+  end
+  assign half_x = BlockBits'(({1'b0, cfg_blocks_x_i} + 1'b1) >> 1);
+  assign half_y = BlockBits'(({1'b0, cfg_blocks_y_i} + 1'b1) >> 1);
+  // Three multipliers, their operands chosen by the bank map.
+  always_comb begin
+    logic [IndexBits-1:0] ax, ay, by;
+    ax     = cfg_bank_map_i ? IndexBits'(half_x) : IndexBits'(cfg_blocks_x_i);
+    ay     = cfg_bank_map_i ? IndexBits'(half_y) : IndexBits'(cfg_blocks_y_i);
+    by     = IndexBits'(head_block[BlockBits +: BlockBits]) >> cfg_bank_map_i;
+    step_y = ax;
+    step_z = ax * ay;
+    term_x = IndexBits'(head_block[0 +: BlockBits]) >> cfg_bank_map_i;
+    term_y = ax * by;
+    term_z = step_z * IndexBits'(head_block[2 * BlockBits +: BlockBits]);
+  end
+
+  // Memory m's word {column, row, bank}, LSB first, from the shared terms above (sy, sz the
+  // steps, tx, ty, tz the terms).
+  function automatic logic [ColBits+RowBits+BankBits-1:0] locate(
+      input logic [2:0] m, input logic [2:0] parity, input logic bank_map,
+      input logic [8:0] low, input logic [3*BlockBits-1:0] block,
+      input logic [2:0] edge_of, input logic [IndexBits-1:0] sy, sz, tx, ty, tz);
+    logic [2:0]           carry, crossed, column_x, column_y, column_z;
+    logic [1:0]           odd;
+    logic                 add_x;
+    logic [IndexBits-1:0] index;
+    carry    = parity & ~m;
+    crossed  = carry & edge_of;
+    column_x = low[0 +: 3] + 3'(carry[0]);  // the low bits of L + c
+    column_y = low[3 +: 3] + 3'(carry[1]);
+    column_z = low[6 +: 3] + 3'(carry[2]);
+    // The xy map halves bx and by: a crossing adds to the half only from an odd block.
+    odd   = {block[BlockBits], block[0]} | {2{~bank_map}};
+    add_x = crossed[0] & odd[0];
+    index = tx + IndexBits'(add_x) + ty + ((crossed[1] & odd[1]) ? sy : '0) + tz +
+            (crossed[2] ? sz : '0);
+    if (!bank_map) begin
+      locate = {column_z, column_y, column_x, RowBits'(index >> BankBits), index[BankBits-1:0]};
+    end else begin
+      locate = {column_z, column_y, column_x, RowBits'(index), block[BlockBits] ^ crossed[1],
+                block[0] ^ crossed[0]};
+    end
   endfunction
 
   for (genvar m = 0; m < Memories; m++) begin : g_memory
@@ -185,8 +216,8 @@ module dmvr_voxel_memory #(
     logic [32:0]          rsp;  // word, the controller's tag (unused)
     logic                 unused_tag;
 
-    assign word = locate(head[TagBits +: 3 * DimBits], Index, cfg_bank_map_i, cfg_blocks_x_i,
-                         cfg_blocks_y_i);
+    assign word = locate(Index, head_parity, cfg_bank_map_i, head_low, head_block, head_edge,
+                         step_y, step_z, term_x, term_y, term_z);
 
     // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
     assign read_req  = {32'd0, 1'b0, word, 1'b0};

@@ -293,7 +293,7 @@ TEST_F(MemoryStudy, TinyRunWritesTablesAndResumes) {
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(text.find("| `cubic8_xy` | 2 |"), std::string::npos) << text;
   EXPECT_EQ(text.find("**no**"), std::string::npos) << "an image differs from the ideal's";
-  EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "page_hits.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "row_misses.svg"));
   EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "speed.svg"));
 
   const auto again = dmvr::test::run_command(cmd);
