@@ -136,9 +136,13 @@ function(dmvr_verilate library)
         message(FATAL_ERROR "Yosys failed on ${dv_TOP}, see ${nl_dir}/yosys.log")
       endif()
     endif()
+    list(JOIN srcs "|" nl_inputs)
     add_custom_command(OUTPUT ${netlist}
-      COMMAND ${yosys_cmd}
-      DEPENDS ${srcs} ${script} ${DMVR_YOSYS}
+      COMMAND ${CMAKE_COMMAND} -DYOSYS=${DMVR_YOSYS} -DSCRIPT=${script}
+              -DLOG=${nl_dir}/yosys.log -DNETLIST=${netlist}
+              "-DINPUTS=${nl_inputs}|${script}|${DMVR_YOSYS}"
+              -P ${CMAKE_SOURCE_DIR}/cmake/DmvrYosysIfStale.cmake
+      DEPENDS ${srcs} ${script} ${DMVR_YOSYS} ${CMAKE_SOURCE_DIR}/cmake/DmvrYosysIfStale.cmake
       COMMENT "Yosys netlist of ${dv_TOP} (${dv_NETLIST}) for ${dv_PREFIX}" VERBATIM)
     set(vsrcs ${DMVR_YOSYS_CELLS_SIM} ${netlist})
     list(APPEND dv_flags ${DMVR_NETLIST_WAIVERS})
