@@ -32,8 +32,9 @@ foreach(config IN LISTS DMVR_CONFIGS)
 endforeach()
 dmvr_add_synth(dmvr_rpu TOP dmvr_rpu SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${DMVR_RPU_HDL})
 # The longest tests (Virtex synthesis of the whole RPU takes minutes): ctest starts them first,
-# so they overlap the rest of the suite.
-set_tests_properties(synth_xcv_dmvr_rpu synth_xc7_dmvr_rpu PROPERTIES COST 10000)
+# so they overlap the rest of the suite, and gives them twice the usual time (xcv took 444 s of
+# its 600 on an idle machine, more than 600 beside other jobs).
+set_tests_properties(synth_xcv_dmvr_rpu synth_xc7_dmvr_rpu PROPERTIES COST 10000 TIMEOUT 1200)
 
 # The wrappers for FPGA tops (fpga/xilinx): lint, and synthesis with I/O pads for both
 # families, where every dq bit must become an IOBUF.

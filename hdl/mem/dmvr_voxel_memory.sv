@@ -1,24 +1,28 @@
-// dmvr_voxel_memory: the RPU's memory port on eight SDRAM memories with cubic addressing.
-//   Latency   : a sample whose eight words hit open rows leaves rsp CL + 8 cycles after its
+// dmvr_voxel_memory: the RPU's memory port on SDRAM memories with cubic addressing, in the
+// organisation cubic8 (eight memories of 32-bit words) or dimm4 (four DIMMs of 64-bit words).
+//   Latency   : a sample whose words hit open rows leaves rsp CL + 8 cycles after its
 //               request moved; one sample per cycle while every memory hits
 //   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
-//               sd_* eight SDRAMs' pins (memory m at bits m·W), cfg_* timing, layout and
+//               sd_* the SDRAMs' pins (memory m at bits m·W), cfg_* timing, layout and
 //               the address FIFOs' limit, per-memory counters, ready_o
-//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8: where
-//               each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
+//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8, dimm4:
+//               where each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
 //               dmvr::VoxelMemory::read_neighbours()
 //   Test      : tests/unit/mem/test_dmvr_voxel_memory.cpp
-// Purpose: docs/interfaces.md §10.4. A request {tag, base x, y, z, level} reads the word of
-// base + d from memory m = (x&1) | (y&1)<<1 | (z&1)<<2 of base + d, for each d: exactly one word
-// per memory, at local coordinates (base + d) >> 1 in blocks of 8x8x8 words (one SDRAM row),
+// Purpose: docs/interfaces.md §10.4. A request {tag, base x, y, z, level} reads, in cubic8, the
+// word of base + d from memory m = (x&1) | (y&1)<<1 | (z&1)<<2 of base + d, for each d: exactly
+// one word per memory, at local coordinates (base + d) >> 1; in dimm4 (Organisation 1) the word
+// at x of DIMM (y&1) | (z&1)<<1 of base + (0, dy, dz), holding v(x) low and v(x + 1) high, at
+// local coordinates (x, (y + dy) >> 1, (z + dz) >> 1). Words lie in blocks of 8x8x8 (one row),
 // column lx&7 | (ly&7)<<3 | (lz&7)<<6, block (bx, by, bz) = local >> 3 mapped to bank and row by
 // cfg_bank_map_i (0 linear: i = bx + cfg_blocks_x·(by + cfg_blocks_y·bz), bank i mod 4, row
 // i div 4; 1 xy: bank (bx&1) | (by&1)<<1, row (bx>>1) + ⌈cfg_blocks_x/2⌉·((by>>1) +
 // ⌈cfg_blocks_y/2⌉·bz)). The host writes the stored volume (one voxel more per axis, a copy of
-// the last) word by word: wr_data_i = memory [3], bank, row, column, word [32]; a write goes
-// before a waiting read, and the host writes only while no frame runs. Per memory an address
+// the last) word by word: wr_data_i = memory [3], bank, row, column, word [32 or 64]; a write
+// goes before a waiting read, the host writes only while no frame runs, and a write to a memory
+// the organisation lacks is dropped (an assertion in simulation). Per memory an address
 // FIFO (AddrDepth) before its dmvr_sdram_ctrl, whose response FIFO is the voxel FIFO
-// (VoxelDepth); a response leaves when all eight memories have the sample's word, the words
+// (VoxelDepth); a response leaves when all memories have the sample's word, the voxels
 // permuted into the order dx + 2·dy + 4·dz. A sample goes in only while every address FIFO,
 // less the word it passes on in that cycle, holds fewer than cfg_addr_limit_i words
 // (1..AddrDepth; 1 all but removes the FIFOs: the memories run nearly in step, one sample per
@@ -26,6 +30,7 @@
 `default_nettype none
 
 module dmvr_voxel_memory #(
+  parameter  int unsigned Organisation = 0,  // 0 cubic8, 1 dimm4
   parameter  int unsigned DimBits    = dmvr_fixed_pkg::DIM_BITS,
   parameter  int unsigned TagBits    = 4,
   parameter  int unsigned AddrDepth  = 8,
@@ -35,11 +40,14 @@ module dmvr_voxel_memory #(
   localparam int unsigned BankBits   = 2,
   localparam int unsigned RowBits    = 12,
   localparam int unsigned ColBits    = 9,
-  localparam int unsigned BlockBits  = DimBits - 3,  // blocks per axis of a memory's grid
-  localparam int unsigned Memories   = 8,
+  localparam int unsigned Dimm       = Organisation,  // x at full resolution, voxel pairs
+  // Blocks per axis of a memory's grid (dimm4's x has twice as many).
+  localparam int unsigned BlockBits  = DimBits - 3 + Dimm,
+  localparam int unsigned Memories   = 8 >> Dimm,
+  localparam int unsigned WordBits   = 32 << Dimm,
   localparam int unsigned ReqWidth   = TagBits + 3 * DimBits + 4,
   localparam int unsigned RspWidth   = TagBits + 8 * 32,
-  localparam int unsigned WrWidth    = 3 + BankBits + RowBits + ColBits + 32,
+  localparam int unsigned WrWidth    = 3 + BankBits + RowBits + ColBits + WordBits,
   localparam int unsigned TBits      = 4,
   localparam int unsigned LevelBits  = $clog2(AddrDepth + 1)
 ) (
@@ -81,10 +89,10 @@ module dmvr_voxel_memory #(
   output logic [Memories-1:0]            sd_we_n_o,
   output logic [Memories*BankBits-1:0]   sd_ba_o,
   output logic [Memories*RowBits-1:0]    sd_a_o,
-  output logic [Memories*4-1:0]          sd_dqm_o,
-  output logic [Memories*32-1:0]         sd_dq_o,
+  output logic [Memories*WordBits/8-1:0] sd_dqm_o,
+  output logic [Memories*WordBits-1:0]   sd_dq_o,
   output logic [Memories-1:0]            sd_dq_oe_o,
-  input  logic [Memories*32-1:0]         sd_dq_i,
+  input  logic [Memories*WordBits-1:0]   sd_dq_i,
 
   output logic                           ready_o,
   output logic [Memories*32-1:0]         row_hits_o,
@@ -94,12 +102,13 @@ module dmvr_voxel_memory #(
   output logic [Memories*32-1:0]         refresh_cycles_o
 );
 
-  if (DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 || VoxelDepth < 2)
-  begin : g_bad_params
-    $error("dmvr_voxel_memory: needs DimBits 5..12, TagBits >= 1, FIFO depths >= 2");
+  if (Organisation > 1 || DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 ||
+      VoxelDepth < 2) begin : g_bad_params
+    $error("dmvr_voxel_memory: needs Organisation 0..1, DimBits 5..12, TagBits >= 1, ",
+           "FIFO depths >= 2");
   end
 
-  localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + 32;
+  localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + WordBits;
   localparam int unsigned LocalBits   = DimBits;        // (base + 1) >> 1 < 2^DimBits
   // The block index modulo 2^IndexBits: exact, since the layout's blocks fit the rows.
   localparam int unsigned IndexBits   = RowBits + BankBits;
@@ -124,20 +133,25 @@ module dmvr_voxel_memory #(
   );
 
   assign head_tag    = head[0 +: TagBits];
-  assign head_parity = {head[TagBits + 2 * DimBits], head[TagBits + DimBits], head[TagBits]};
+  // dimm4 has no parity in x: its word at x holds both x neighbours.
+  assign head_parity = {head[TagBits + 2 * DimBits], head[TagBits + DimBits],
+                        head[TagBits] && Dimm == 0};
 
   // ---- per memory: its word's address, the address FIFO, the controller ----
   logic [Memories-1:0] addr_ready, addr_room, voxel_valid;
-  logic [Memories*32-1:0] voxel_word;
+  logic [Memories*WordBits-1:0] voxel_word;  // bits 32·s: the voxel whose d ^ parity is s
   logic                 tag_ready, all_addr_ready;
   logic [2:0]           wr_memory;
+  logic                 wr_exists;  // the organisation has memory wr_memory
   logic [Memories-1:0]  ctrl_up;
   logic                 tag_valid, rsp_take, out_ready;
 
   assign wr_memory      = wr_head[2:0];
   assign all_addr_ready = &addr_room;
-  // A write goes first; a read needs room in all eight address FIFOs and the tag FIFO.
-  assign wr_take   = wr_head_valid && addr_ready[wr_memory];
+  // A write goes first; a read needs room in all address FIFOs and the tag FIFO.
+  assign wr_exists = (wr_memory >> $clog2(Memories)) == 3'd0;
+  assign wr_take   = wr_head_valid &&
+                     (!wr_exists || addr_ready[wr_memory[$clog2(Memories)-1:0]]);
   assign head_take = head_valid && !wr_head_valid && all_addr_ready && tag_ready;
 
   // ---- the word's address ----
@@ -157,7 +171,8 @@ module dmvr_voxel_memory #(
   always_comb begin
     logic [LocalBits-1:0] l;
     for (int a = 0; a < 3; a++) begin
-      l = LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
+      l = (a == 0 && Dimm != 0) ? head[TagBits +: DimBits]
+                                : LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
       head_low[a * 3 +: 3] = l[2:0];
       head_block[a * BlockBits +: BlockBits] = BlockBits'(l >> 3);
       head_edge[a] = &l[2:0];
@@ -208,20 +223,21 @@ module dmvr_voxel_memory #(
 
   for (genvar m = 0; m < Memories; m++) begin : g_memory
     localparam logic [2:0] Index = m;
+    localparam logic [2:0] Lanes = m << Dimm;  // the (dz, dy, dx) pattern locate() takes
     logic [ColBits+RowBits+BankBits-1:0] word;
     logic [CtrlReqBits-1:0] read_req, write_req, fifo_in;
     logic                 push, fifo_valid, ctrl_ready;
     logic [CtrlReqBits-1:0] fifo_out;
     logic [LevelBits-1:0] level;
-    logic [32:0]          rsp;  // word, the controller's tag (unused)
+    logic [WordBits:0]    rsp;  // word, the controller's tag (unused)
     logic                 unused_tag;
 
-    assign word = locate(Index, head_parity, cfg_bank_map_i, head_low, head_block, head_edge,
+    assign word = locate(Lanes, head_parity, cfg_bank_map_i, head_low, head_block, head_edge,
                          step_y, step_z, term_x, term_y, term_z);
 
     // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
-    assign read_req  = {32'd0, 1'b0, word, 1'b0};
-    assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: 32], 1'b0,
+    assign read_req  = {{WordBits{1'b0}}, 1'b0, word, 1'b0};
+    assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: WordBits], 1'b0,
                         wr_head[3 + BankBits + RowBits +: ColBits],
                         wr_head[3 + BankBits +: RowBits], wr_head[3 +: BankBits], 1'b1};
     assign push      = (wr_take && wr_memory == Index) || head_take;
@@ -238,8 +254,8 @@ module dmvr_voxel_memory #(
                           (level - LevelBits'(fifo_valid && ctrl_ready) < cfg_addr_limit_i);
 
     dmvr_sdram_ctrl #(
-      .BankBits(BankBits), .RowBits(RowBits), .ColBits(ColBits), .DataBits(32), .TagBits(1),
-      .RspDepth(VoxelDepth)
+      .BankBits(BankBits), .RowBits(RowBits), .ColBits(ColBits), .DataBits(WordBits),
+      .TagBits(1), .RspDepth(VoxelDepth)
     ) u_ctrl (
       .clk_i, .rst_i,
       .cfg_cas_latency_i, .cfg_t_rcd_i, .cfg_t_rp_i, .cfg_t_ras_i, .cfg_t_rc_i, .cfg_t_rrd_i,
@@ -249,18 +265,19 @@ module dmvr_voxel_memory #(
       .sd_cke_o(sd_cke_o[m]), .sd_cs_n_o(sd_cs_n_o[m]), .sd_ras_n_o(sd_ras_n_o[m]),
       .sd_cas_n_o(sd_cas_n_o[m]), .sd_we_n_o(sd_we_n_o[m]),
       .sd_ba_o(sd_ba_o[m * BankBits +: BankBits]), .sd_a_o(sd_a_o[m * RowBits +: RowBits]),
-      .sd_dqm_o(sd_dqm_o[m * 4 +: 4]), .sd_dq_o(sd_dq_o[m * 32 +: 32]),
-      .sd_dq_oe_o(sd_dq_oe_o[m]), .sd_dq_i(sd_dq_i[m * 32 +: 32]),
+      .sd_dqm_o(sd_dqm_o[m * WordBits / 8 +: WordBits / 8]),
+      .sd_dq_o(sd_dq_o[m * WordBits +: WordBits]),
+      .sd_dq_oe_o(sd_dq_oe_o[m]), .sd_dq_i(sd_dq_i[m * WordBits +: WordBits]),
       .ready_o(ctrl_up[m]),
       .row_hits_o(row_hits_o[m * 32 +: 32]), .row_misses_o(row_misses_o[m * 32 +: 32]),
       .refreshes_o(refreshes_o[m * 32 +: 32]), .stall_cycles_o(stall_cycles_o[m * 32 +: 32]),
       .refresh_cycles_o(refresh_cycles_o[m * 32 +: 32])
     );
-    assign voxel_word[m * 32 +: 32] = rsp[32:1];
+    assign voxel_word[m * WordBits +: WordBits] = rsp[WordBits:1];
     assign unused_tag = rsp[0];
   end
 
-  // ---- responses: the tag and base parity in request order, the eight words permuted ----
+  // ---- responses: the tag and base parity in request order, the eight voxels permuted ----
   logic [TagBits+2:0]     tag_out;
   logic [$clog2(TagDepth + 1)-1:0] unused_tag_level;
   logic [RspWidth-1:0]    response;
@@ -275,7 +292,7 @@ module dmvr_voxel_memory #(
   assign rsp_take = tag_valid && (&voxel_valid) && out_ready;
 
   always_comb begin
-    logic [2:0] source;  // the memory holding neighbour d
+    logic [2:0] source;  // the 32-bit lane of voxel_word holding neighbour d
     response = '0;
     response[0 +: TagBits] = tag_out[0 +: TagBits];
     for (int d = 0; d < 8; d++) begin
@@ -297,6 +314,8 @@ module dmvr_voxel_memory #(
             req_valid_i && !req_ready_o |=> req_valid_i && $stable(req_data_i));
   WrHold: assert property (@(posedge clk_i) disable iff (rst_i)
             wr_valid_i && !wr_ready_o |=> wr_valid_i && $stable(wr_data_i));
+  WrMemory: assert property (@(posedge clk_i) disable iff (rst_i)
+              wr_valid_i |-> (wr_data_i[2:0] >> $clog2(Memories)) == 3'd0);
   AddrLimit: assert property (@(posedge clk_i) disable iff (rst_i)
                cfg_addr_limit_i != '0 && cfg_addr_limit_i <= LevelBits'(AddrDepth));
   // A memory's word never arrives before its sample's tag (same reads, in order).

@@ -3,8 +3,8 @@
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
 //   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
-//                (ideal), --cas-latency 2|3, --bank-map linear|xy, --address-fifo N,
-//                --back-door (sdram), --seed N,
+//                (ideal), --organisation cubic8|dimm4, --cas-latency 2|3,
+//                --bank-map linear|xy, --address-fifo N, --back-door (sdram), --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
@@ -130,7 +130,7 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
 
 // The options of the rtl model, shared by render and compare.
 struct RtlArgs {
-  std::string memory = "ideal", bank_map = "linear";
+  std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
   unsigned memory_latency = 8, cas_latency = 2;
   unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
   bool memory_reorder = false, back_door = false;
@@ -138,6 +138,7 @@ struct RtlArgs {
   std::string trace, trace_window, trace_pixel;
   CLI::Option* latency_option = nullptr;
   CLI::Option* cas_option = nullptr;
+  CLI::Option* organisation_option = nullptr;
   CLI::Option* bank_map_option = nullptr;
   CLI::Option* address_fifo_option = nullptr;
   CLI::Option* back_door_option = nullptr;
@@ -150,6 +151,11 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
   args.cas_option = cmd->add_option("--cas-latency", args.cas_latency,
                                     "rtl --memory sdram: CAS latency, 2 (default) or 3")
                         ->check(CLI::IsMember({2u, 3u}));
+  args.organisation_option =
+      cmd->add_option("--organisation", args.organisation,
+                      "rtl --memory sdram: cubic8 (default; eight memories of 32 bits) or dimm4 "
+                      "(four of 64 bits)")
+          ->check(CLI::IsMember({"cubic8", "dimm4"}));
   args.bank_map_option =
       cmd->add_option("--bank-map", args.bank_map,
                       "rtl --memory sdram: blocks to banks, linear (default) or xy")
@@ -197,17 +203,19 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                      !args.trace_pixel.empty() || args.memory_reorder ||
                      args.latency_option->count() > 0;
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
+                           args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
                            args.back_door_option->count() > 0;
   if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
     throw dmvr::Error(
-        "--memory*, --cas-latency, --bank-map, --address-fifo, --back-door and --trace* need the "
-        "rtl model");
+        "--memory*, --organisation, --cas-latency, --bank-map, --address-fifo, --back-door and "
+        "--trace* need the rtl model");
   if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
     throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
   if (args.memory == "ideal" && sdram_given)
     throw dmvr::Error(
-        "--cas-latency, --bank-map, --address-fifo and --back-door are for --memory sdram");
+        "--organisation, --cas-latency, --bank-map, --address-fifo and --back-door are for "
+        "--memory sdram");
   if ((!args.trace_window.empty() || !args.trace_pixel.empty()) && args.trace.empty())
     throw dmvr::Error("--trace-window and --trace-pixel need --trace FILE.fst");
   if (!args.trace_window.empty() && !args.trace_pixel.empty())
@@ -218,6 +226,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   o.memory_latency = args.memory_latency;
   o.memory_reorder = args.memory_reorder;
   o.cas_latency = args.cas_latency;
+  o.organisation = args.organisation == "dimm4" ? dmvr::MemoryOrganisation::Dimm4
+                                                : dmvr::MemoryOrganisation::Cubic8;
   o.xy_bank_map = args.bank_map == "xy";
   o.address_fifo_limit = args.address_fifo;
   o.back_door = args.back_door;

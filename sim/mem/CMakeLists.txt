@@ -5,10 +5,12 @@ target_include_directories(dmvr_mem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(dmvr_mem_sim PUBLIC dmvr_harness)
 target_compile_options(dmvr_mem_sim PRIVATE -Wall -Wextra -Wpedantic)
 
-# dmvr_voxel_memory (hdl/mem): verilated with FST tracing for dmvr render --memory sdram and its
-# unit test (the latter adds the netlist, tests/unit/mem).
+# dmvr_voxel_memory (hdl/mem): verilated with FST tracing in each organisation (cubic8, dimm4)
+# for dmvr render --memory sdram and its unit test (the latter adds the netlist, tests/unit/mem).
 set(DMVR_VOXEL_MEMORY_HDL hdl/pkg/dmvr_fixed_pkg.sv hdl/common/dmvr_skid_buffer.sv
   hdl/common/dmvr_fifo_sync.sv hdl/mem/dmvr_sdram_ctrl.sv hdl/mem/dmvr_voxel_memory.sv
   CACHE INTERNAL "sources of dmvr_voxel_memory")
 dmvr_verilate(dmvr_rtl_voxel_memory TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory TRACE
   PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+dmvr_verilate(dmvr_rtl_voxel_memory TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_dimm4 TRACE
+  PARAMS Organisation=1 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})

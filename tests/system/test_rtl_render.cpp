@@ -37,16 +37,28 @@ std::vector<fs::path> example_scenes() {
   return scenes;
 }
 
+// An example scene at kSize x kSize, its volume, and the fixed model's image of it.
+struct Reference {
+  dmvr::Scene scene;
+  dmvr::Volume volume;
+  dmvr::RenderResult fixed;
+};
+Reference reference(const fs::path& scene_file, const dmvr::Formats& formats) {
+  Reference r;
+  r.scene = dmvr::load_scene(scene_file);
+  r.scene.camera.width = r.scene.camera.height = kSize;
+  r.volume = dmvr::load_scene_volume(r.scene);
+  const dmvr::FixedVolume fv =
+      dmvr::prepare_fixed_volume(r.volume, r.scene.volume.gradient, formats);
+  r.fixed = dmvr::FixedRenderer(r.scene, r.volume, fv, formats).render();
+  return r;
+}
+
 TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
     for (const fs::path& scene_file : example_scenes()) {
-      dmvr::Scene scene = dmvr::load_scene(scene_file);
-      scene.camera.width = scene.camera.height = kSize;
-      const dmvr::Volume volume = dmvr::load_scene_volume(scene);
-      const dmvr::FixedVolume fv =
-          dmvr::prepare_fixed_volume(volume, scene.volume.gradient, formats);
-      const dmvr::RenderResult fixed = dmvr::FixedRenderer(scene, volume, fv, formats).render();
+      const auto [scene, volume, fixed] = reference(scene_file, formats);
       for (const bool reorder : {false, true}) {
         SCOPED_TRACE(scene_file.stem().string() + " / " + config +
                      (reorder ? " / reordering memory" : " / in-order memory"));
@@ -74,46 +86,52 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 
 // The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs, the volume downloaded through
 // its write port) changes time, never results: every example scene equal to the fixed model in
-// both configurations (CAS latency 2 with the linear bank map and full address FIFOs; 3 with the
-// xy one and address FIFOs of one word), with every SDRAM rule checked on the way.
+// both configurations and both organisations (cubic8 and dimm4, each once with CAS latency 2,
+// the linear bank map and full address FIFOs, once with 3, the xy map and FIFOs of one word),
+// with every SDRAM rule checked on the way.
 TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
-    const bool second = config != dmvr::rpu::rtl_configs().front();
+    const bool first_config = config == dmvr::rpu::rtl_configs().front();
     for (const fs::path& scene_file : example_scenes()) {
-      SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram");
-      dmvr::Scene scene = dmvr::load_scene(scene_file);
-      scene.camera.width = scene.camera.height = kSize;
-      const dmvr::Volume volume = dmvr::load_scene_volume(scene);
-      const dmvr::FixedVolume fv =
-          dmvr::prepare_fixed_volume(volume, scene.volume.gradient, formats);
-      const dmvr::RenderResult fixed = dmvr::FixedRenderer(scene, volume, fv, formats).render();
-      dmvr::rpu::RtlOptions options;
-      options.config = config;
-      options.sdram = true;
-      options.cas_latency = second ? 3 : 2;
-      options.xy_bank_map = second;
-      options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
-      const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
-      ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
-      const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-      std::uint64_t hits = 0, accesses = 0;
-      for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-        hits += m.row_hits;
-        for (const std::uint64_t a : m.bank_accesses) accesses += a;
+      const auto [scene, volume, fixed] = reference(scene_file, formats);
+      for (const auto organisation :
+           {dmvr::MemoryOrganisation::Cubic8, dmvr::MemoryOrganisation::Dimm4}) {
+        const bool second = first_config == (organisation == dmvr::MemoryOrganisation::Dimm4);
+        SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
+                     dmvr::to_string(organisation));
+        dmvr::rpu::RtlOptions options;
+        options.config = config;
+        options.sdram = true;
+        options.organisation = organisation;
+        options.cas_latency = second ? 3 : 2;
+        options.xy_bank_map = second;
+        options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
+        const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+        ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
+        const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+        std::uint64_t hits = 0, accesses = 0;
+        for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
+          hits += m.row_hits;
+          for (const std::uint64_t a : m.bank_accesses) accesses += a;
+        }
+        std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
+                    "%.3f page hits\n",
+                    scene_file.stem().c_str(), config.c_str(),
+                    dmvr::to_string(organisation).c_str(),
+                    static_cast<unsigned long long>(hw.cycles),
+                    static_cast<unsigned long long>(rtl.stats.samples),
+                    double(rtl.stats.samples) / double(hw.cycles), double(hits) / double(accesses));
+        EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+        EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+        EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+        EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+        EXPECT_GT(hw.memory->load_cycles, 0u);
+        EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
+        EXPECT_EQ(hw.memory->memories.size(),
+                  organisation == dmvr::MemoryOrganisation::Dimm4 ? 4u : 8u);
+        EXPECT_GT(accesses, 0u);
       }
-      std::printf("%-28s %-7s sdram    cycles %8llu  samples %7llu  %.3f samples/clock  "
-                  "%.3f page hits\n",
-                  scene_file.stem().c_str(), config.c_str(),
-                  static_cast<unsigned long long>(hw.cycles),
-                  static_cast<unsigned long long>(rtl.stats.samples),
-                  double(rtl.stats.samples) / double(hw.cycles), double(hits) / double(accesses));
-      EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
-      EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
-      EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
-      EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
-      EXPECT_GT(hw.memory->load_cycles, 0u);
-      EXPECT_GT(accesses, 0u);
     }
   }
 }
@@ -249,6 +267,8 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --address-fifo 2 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --back-door -o " + out, "are for --memory sdram"},
+      {"render " + scene + " --model rtl --organisation dimm4 -o " + out,
+       "are for --memory sdram"},
   };
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
@@ -262,6 +282,7 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
        {"render " + scene + " --model rtl --memory sdram --cas-latency 4 -o " + out,
         "render " + scene + " --model rtl --memory dram -o " + out,
         "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out,
+        "render " + scene + " --model rtl --memory sdram --organisation cubic64 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 0 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out}) {
     SCOPED_TRACE(args);

@@ -23,13 +23,15 @@ dmvr_add_unit_test(dmvr_sdram_ctrl LIBRARIES dmvr_rtl_mem dmvr_mem_sim
 target_include_directories(test_dmvr_sdram_ctrl PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_sdram_ctrl TOP dmvr_sdram_ctrl PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
 
-# dmvr_voxel_memory: cubic8, eight controllers (verilated in sim/mem for the dmvr program too),
-# its Yosys xc7 netlist, synthesis for xc7 and xcv.
+# dmvr_voxel_memory: cubic8 (eight controllers) and dimm4 (four, 64 bits), verilated in sim/mem
+# for the dmvr program too; their Yosys xc7 netlists; synthesis of both for xc7 and xcv.
 set(voxel_memory_defs)
 set(voxel_memory_libs dmvr_rtl_voxel_memory)
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_netlist
     NETLIST xc7 PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+  dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_dimm4_netlist
+    NETLIST xc7 PARAMS Organisation=1 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
   set(voxel_memory_defs DMVR_NETLIST)
   list(APPEND voxel_memory_libs dmvr_rtl_mem)
 endif()
@@ -38,4 +40,6 @@ dmvr_add_unit_test(dmvr_voxel_memory LIBRARIES ${voxel_memory_libs} dmvr_mem_sim
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_voxel_memory.cpp)
 target_include_directories(test_dmvr_voxel_memory PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_voxel_memory TOP dmvr_voxel_memory PARAMS DimBits=12
+  SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+dmvr_add_synth(dmvr_voxel_memory_dimm4 TOP dmvr_voxel_memory PARAMS Organisation=1 DimBits=12
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})

@@ -1,10 +1,12 @@
-// Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl) on eight
-// simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The volume goes in through the host
-// write port and every word reads back from the SDRAMs' rows where dmvr::VoxelLayout puts it;
+// Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl, or on
+// four of 64 bits in dimm4) on simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The
+// volume goes in through the host write port and every word reads back from the SDRAMs' rows
+// where dmvr::VoxelLayout puts it;
 // then random samples (scattered, and walking like rays, for row hits) with random request
 // idles and response stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base,
 // in order with their tags, in CAS latency 2 and 3, both bank maps and address FIFO limits of 1,
-// 3 and 8 words, at volume sizes odd and even, and on the Yosys xc7 netlist.
+// 3 and 8 words, at volume sizes odd and even, in both organisations, and on their Yosys xc7
+// netlists.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,8 +17,10 @@
 #include <vector>
 
 #include "Vdmvr_voxel_memory.h"
+#include "Vdmvr_voxel_memory_dimm4.h"
 #ifdef DMVR_NETLIST
 #include "Vdmvr_voxel_memory_netlist.h"
+#include "Vdmvr_voxel_memory_dimm4_netlist.h"
 #endif
 #include "dmvr/fixed/sample_address.h"
 #include "dmvr/harness/random.h"
@@ -28,6 +32,7 @@
 namespace {
 
 using dmvr::BankMap;
+using dmvr::MemoryOrganisation;
 using dmvr::Vec3i;
 using dmvr::sim::SdramMemoryConfig;
 using dmvr::sim::SdramVoxelMemory;
@@ -48,13 +53,14 @@ struct Result {
   std::uint64_t samples = 0, row_hits = 0, row_misses = 0;
 };
 
-template <class V>
+template <class V, MemoryOrganisation organisation>
 Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfile& traffic,
            dmvr::sim::Rng& rng) {
   std::vector<std::uint32_t> words(static_cast<std::size_t>(c.dims[0] * c.dims[1] * c.dims[2]));
   for (auto& w : words) w = static_cast<std::uint32_t>(rng.next());
   const dmvr::VoxelMemory voxels{c.dims, &words};
   SdramMemoryConfig config;
+  config.organisation = organisation;
   config.timing.t_init = 200;
   config.cas_latency = c.cas_latency;
   config.bank_map = c.bank_map;
@@ -117,7 +123,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   r.samples = samples;
   const auto counters = memory.counters();
   std::uint64_t columns = 0;
-  for (unsigned m = 0; m < 8; ++m) {
+  for (unsigned m = 0; m < memory.memories(); ++m) {
     r.row_hits += counters.row_hits[m];
     r.row_misses += counters.row_misses[m];
     const dmvr::sim::SdramCounters& sdram = memory.sdram(m).counters();
@@ -130,7 +136,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     columns += sdram.read_words + sdram.write_words;
   }
   // Every sample reads one word of each memory; the download wrote each word once.
-  EXPECT_EQ(columns, 8 * std::uint64_t{samples} + checked);
+  EXPECT_EQ(columns, memory.memories() * std::uint64_t{samples} + checked);
   EXPECT_LE(r.row_hits, columns);
   return r;
 }
@@ -143,9 +149,11 @@ struct Point {
 void PrintTo(const Point& p, std::ostream* os) { *os << p.name; }
 
 const std::vector<Point> kPoints = {
-    {"rtl", &run<Vdmvr_voxel_memory>},
+    {"rtl", &run<Vdmvr_voxel_memory, MemoryOrganisation::Cubic8>},
+    {"rtl_dimm4", &run<Vdmvr_voxel_memory_dimm4, MemoryOrganisation::Dimm4>},
 #ifdef DMVR_NETLIST
-    {"netlist", &run<Vdmvr_voxel_memory_netlist>},
+    {"netlist", &run<Vdmvr_voxel_memory_netlist, MemoryOrganisation::Cubic8>},
+    {"netlist_dimm4", &run<Vdmvr_voxel_memory_dimm4_netlist, MemoryOrganisation::Dimm4>},
 #endif
 };
 
@@ -164,6 +172,21 @@ TEST_P(VoxelMemory, SamplesReadTheirEightNeighbours) {
   dmvr::sim::Rng rng(dmvr::sim::test_seed(dmvr::unit::current_test_name()));
   const Result r = point.run(dmvr::unit::current_test_name(), c, traffic, rng);
   EXPECT_GT(r.row_hits, 0u);
+}
+
+// The organisation asked for must be the model's: dimm4's four memories are not cubic8's eight.
+TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
+  std::vector<std::uint32_t> words(8, 0);
+  const dmvr::VoxelMemory voxels{{2, 2, 2}, &words};
+  SdramMemoryConfig config;
+  config.organisation = MemoryOrganisation::Cubic8;
+  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_dimm4>("dimm4", 1, voxels, config, kTagBits,
+                                                         kDimBits),
+               dmvr::Error);
+  config.organisation = MemoryOrganisation::Dimm4;
+  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory>("cubic8", 1, voxels, config, kTagBits,
+                                                   kDimBits),
+               dmvr::Error);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,10 +1,11 @@
 // dmvr::sim::SdramVoxelMemory<V>: the RPU's memory port answered by the verilated
-// dmvr_voxel_memory (hdl/mem, model V) on eight simulated SDRAMs (dmvr/mem/sdram.h), with the
-// same calls as dmvr::sim::IdealMemory, so the RPU's harness drives either alike:
+// dmvr_voxel_memory (hdl/mem; model V is verilated in the config's organisation, cubic8 or
+// dimm4) on its simulated SDRAMs (dmvr/mem/sdram.h), with the same calls as
+// dmvr::sim::IdealMemory, so the RPU's harness drives either alike:
 //   req_ready(), rsp_valid(), rsp_tag(), rsp_words() (state only) and, at each edge,
 //   step(req_fire, tag, base, rsp_fire).
 // load() brings the memories up (the controllers' power-up sequence) and writes the stored
-// volume (dmvr::VoxelLayout cubic8: one voxel more per axis) through the host write port, one
+// volume (dmvr::VoxelLayout: one voxel more per axis) through the host write port, one
 // word per cycle, or, with back_door, straight into the SDRAMs' rows (for studies, once the
 // write path is proven by tests). Every SDRAM rule is checked at every edge; a violation throws
 // dmvr::sim::SdramViolation naming the cycle, memory, bank, row and rule.
@@ -29,6 +30,7 @@ namespace dmvr::sim {
 constexpr unsigned kAddressFifoDepth = 8;  // dmvr_voxel_memory's AddrDepth (its default)
 
 struct SdramMemoryConfig {
+  MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // the model's (checked)
   SdramTiming timing;              // the parts' and the controllers' timing registers
   unsigned cas_latency = 2;
   unsigned t_refi = 1562;          // cycles between refreshes: 64 ms / 4096 rows at 100 MHz
@@ -37,7 +39,8 @@ struct SdramMemoryConfig {
   bool back_door = false;
 };
 
-// Per memory: the controller's counters, and per bank the SDRAM's ACTIVEs and column accesses.
+// Per memory (the first memories() of 8): the controller's counters, and per bank the SDRAM's
+// ACTIVEs and column accesses.
 struct SdramMemoryCounters {
   std::array<std::uint64_t, 8> row_hits{}, row_misses{}, refreshes{}, stall_cycles{},
       refresh_cycles{};
@@ -82,20 +85,29 @@ template <class V>
 class SdramVoxelMemory {
  public:
   using Words = IdealMemory::Words;
-  static constexpr unsigned kMemories = 8, kRowBits = 12, kBankBits = 2, kColBits = 9;
+  static constexpr unsigned kMaxMemories = 8, kRowBits = 12, kBankBits = 2, kColBits = 9;
 
   // `voxels` must outlive the memory; tag_bits and dim_bits are the RPU's.
   SdramVoxelMemory(const std::string& name, std::uint64_t seed, const VoxelMemory& voxels,
                    const SdramMemoryConfig& config, unsigned tag_bits, unsigned dim_bits,
                    TraceRequest trace = {})
       : voxels_(voxels), config_(config), tag_bits_(tag_bits), dim_bits_(dim_bits),
-        layout_(layout_config(config), voxels.dims), sim_(name, seed, std::move(trace)) {
-    for (unsigned m = 0; m < kMemories; ++m) {
+        layout_(layout_config(config), voxels.dims), memories_(layout_.memories()),
+        word_bits_(layout_.word_bits()), sim_(name, seed, std::move(trace)) {
+    V& d = sim_.dut();
+    // The counters' width tells the model's memories (a Verilator port is words of 32 bits).
+    if (memories_ > kMaxMemories || sizeof(d.row_hits_o) * 8 != 32 * memories_) {
+      throw Error(name + ": the model has " + std::to_string(sizeof(d.row_hits_o) / 4) +
+                  " memories, organisation " + to_string(config.organisation) + " has " +
+                  std::to_string(memories_));
+    }
+    for (unsigned m = 0; m < memories_; ++m) {
+      std::string memory_name = "m";  // (not "m" + ...: a GCC 12 -Wrestrict false positive)
+      memory_name += std::to_string(m);
       sdrams_.push_back(std::make_unique<Sdram>(
-          "m" + std::to_string(m), SdramGeometry{4, 1u << kRowBits, 1u << kColBits, 32},
+          memory_name, SdramGeometry{4, 1u << kRowBits, 1u << kColBits, word_bits_},
           config.timing));
     }
-    V& d = sim_.dut();
     set_timing_ports(d, config.timing, config.cas_latency, config.t_refi);
     d.cfg_bank_map_i = config.bank_map == BankMap::Xy;
     d.cfg_blocks_x_i = static_cast<unsigned>(layout_.blocks()[0]);
@@ -132,7 +144,7 @@ class SdramVoxelMemory {
       unsigned pos = 0;
       for (const auto& [value, bits] : std::array<std::pair<std::uint64_t, unsigned>, 5>{
                {{w.memory, 3}, {w.bank, kBankBits}, {w.row, kRowBits}, {w.column, kColBits},
-                {word, 32}}}) {
+                {word, word_bits_}}}) {
         set_port_bits(d.wr_data_i, pos, bits, value);
         pos += bits;
       }
@@ -184,7 +196,7 @@ class SdramVoxelMemory {
     SdramMemoryCounters c;
     c.load_cycles = load_cycles_;
     const V& d = sim_.dut();
-    for (unsigned m = 0; m < kMemories; ++m) {
+    for (unsigned m = 0; m < memories_; ++m) {
       c.row_hits[m] = port_bits(d.row_hits_o, 32 * m, 32);
       c.row_misses[m] = port_bits(d.row_misses_o, 32 * m, 32);
       c.refreshes[m] = port_bits(d.refreshes_o, 32 * m, 32);
@@ -202,7 +214,7 @@ class SdramVoxelMemory {
     const auto since = [](std::uint64_t now, std::uint64_t then) {
       return (now - then) & 0xffffffffu;  // modulo the counters' 32 bits
     };
-    for (unsigned m = 0; m < kMemories; ++m) {
+    for (unsigned m = 0; m < memories_; ++m) {
       c.row_hits[m] = since(c.row_hits[m], frame_start_.row_hits[m]);
       c.row_misses[m] = since(c.row_misses[m], frame_start_.row_misses[m]);
       c.refreshes[m] = since(c.refreshes[m], frame_start_.refreshes[m]);
@@ -215,6 +227,7 @@ class SdramVoxelMemory {
     }
     return c;
   }
+  unsigned memories() const { return memories_; }
   const Sdram& sdram(unsigned m) const { return *sdrams_.at(m); }
   const VoxelLayout& layout() const { return layout_; }
   const SdramMemoryConfig& config() const { return config_; }
@@ -223,6 +236,7 @@ class SdramVoxelMemory {
  private:
   static VoxelLayoutConfig layout_config(const SdramMemoryConfig& config) {
     VoxelLayoutConfig c;
+    c.organisation = config.organisation;
     c.bank_map = config.bank_map;
     return c;
   }
@@ -230,11 +244,11 @@ class SdramVoxelMemory {
   // One cycle: dq from the SDRAMs, the memory's outputs to their pins, the edge for all.
   void edge() {
     V& d = sim_.dut();
-    for (unsigned m = 0; m < kMemories; ++m) {
-      set_port_bits(d.sd_dq_i, 32 * m, 32, sdrams_[m]->dq());
+    for (unsigned m = 0; m < memories_; ++m) {
+      set_port_bits(d.sd_dq_i, word_bits_ * m, word_bits_, sdrams_[m]->dq());
     }
     sim_.eval();
-    for (unsigned m = 0; m < kMemories; ++m) sdrams_[m]->clock(sdram_pins(d, m, 32));
+    for (unsigned m = 0; m < memories_; ++m) sdrams_[m]->clock(sdram_pins(d, m, word_bits_));
     sim_.rising_edge();
     for (unsigned i = 0; i < 8; ++i) {
       words_[i] = static_cast<std::uint32_t>(port_bits(d.rsp_data_o, tag_bits_ + 32 * i, 32));
@@ -245,6 +259,7 @@ class SdramVoxelMemory {
   SdramMemoryConfig config_;
   unsigned tag_bits_, dim_bits_;
   VoxelLayout layout_;
+  unsigned memories_, word_bits_;
   Clocked<V> sim_;
   std::vector<std::unique_ptr<Sdram>> sdrams_;
   Words words_{};

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dmvr/fixed/voxel_layout.h"
 #include "dmvr/formats.h"
 #include "dmvr/render_frame.h"
 #include "dmvr/scene.h"
@@ -24,6 +25,7 @@ struct RtlOptions {
   bool sdram = false;              // dmvr_voxel_memory on simulated SDRAMs, else the ideal one
   unsigned memory_latency = 8;     // ideal memory: cycles from request to response, >= 1
   bool memory_reorder = false;     // ideal memory: responses in random order
+  MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // sdram: cubic8 or dimm4
   unsigned cas_latency = 2;        // sdram: 2 or 3
   bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
   unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
