@@ -158,6 +158,24 @@ TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(path("stats.json")));
 }
 
+// `dmvr synth` refuses a bad unit, family or configuration before it starts Yosys: one error
+// naming the argument, status 1, no table written. (A run itself takes minutes: not in CI.)
+TEST_F(Cli, SynthBadArgumentsAreOneErrorWithoutOutput) {
+  const std::string json = " --json " + path("synth.json");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"synth gpu" + json, "unknown unit 'gpu'"},
+      {"synth rpu --family ice40" + json, "--family must be xc7 or xcv, not 'ice40'"},
+      {"synth rpu --config huge" + json, "'huge'"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("synth.json")));
+  }
+}
+
 TEST_F(Cli, BadCommandLinesAreUsageErrors) {
   EXPECT_NE(run("").status, 0);
   EXPECT_NE(run("render").status, 0);
