@@ -1,11 +1,13 @@
 // dmvr_voxel_memory: the RPU's memory port on SDRAM memories with cubic addressing, in the
-// organisation cubic8 (eight memories of 32-bit words) or dimm4 (four DIMMs of 64-bit words).
+// organisation cubic8 (eight memories of 32-bit words) or dimm4 (four DIMMs of 64-bit words),
+// or on eight memories with the linear-addressing baseline (linear).
 //   Latency   : a sample whose words hit open rows leaves rsp CL + 8 cycles after its
 //               request moved; one sample per cycle while every memory hits
 //   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
 //               sd_* the SDRAMs' pins (memory m at bits m·W), cfg_* timing, layout and
-//               the address FIFOs' limit, per-memory counters, ready_o
-//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8, dimm4:
+//               the address FIFOs' limit, per-memory counters, ready_o, organisation_o
+//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8, dimm4,
+//               linear:
 //               where each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
 //               dmvr::VoxelMemory::read_neighbours()
 //   Test      : tests/unit/mem/test_dmvr_voxel_memory.cpp
@@ -17,7 +19,11 @@
 // column lx&7 | (ly&7)<<3 | (lz&7)<<6, block (bx, by, bz) = local >> 3 mapped to bank and row by
 // cfg_bank_map_i (0 linear: i = bx + cfg_blocks_x·(by + cfg_blocks_y·bz), bank i mod 4, row
 // i div 4; 1 xy: bank (bx&1) | (by&1)<<1, row (bx>>1) + ⌈cfg_blocks_x/2⌉·((by>>1) +
-// ⌈cfg_blocks_y/2⌉·bz)). The host writes the stored volume (one voxel more per axis, a copy of
+// ⌈cfg_blocks_y/2⌉·bz)). In linear (Organisation 3) word i = x + X·(y + Y·z) of the stored
+// volume (X, Y = cfg_blocks_x/y, here words per line and lines per slice) lies in memory i & 7
+// at word j = i >> 3: column j & 511, bank (j >> 9) & 3, row j >> 11; two to four of a sample's
+// words may share a memory, so the sample is issued in passes, one word per memory each, and
+// its response collected in as many (one sample per pass count of cycles at best). The host writes the stored volume (one voxel more per axis, a copy of
 // the last) word by word: wr_data_i = memory [3], bank, row, column, word [32 or 64]; a write
 // goes before a waiting read, the host writes only while no frame runs, and a write to a memory
 // the organisation lacks is dropped (an assertion in simulation). Per memory an address
@@ -30,7 +36,7 @@
 `default_nettype none
 
 module dmvr_voxel_memory #(
-  parameter  int unsigned Organisation = 0,  // 0 cubic8, 1 dimm4
+  parameter  int unsigned Organisation = 0,  // 0 cubic8, 1 dimm4, 3 linear (2, cubic64: not yet)
   parameter  int unsigned DimBits    = dmvr_fixed_pkg::DIM_BITS,
   parameter  int unsigned TagBits    = 4,
   parameter  int unsigned AddrDepth  = 8,
@@ -40,9 +46,11 @@ module dmvr_voxel_memory #(
   localparam int unsigned BankBits   = 2,
   localparam int unsigned RowBits    = 12,
   localparam int unsigned ColBits    = 9,
-  localparam int unsigned Dimm       = Organisation,  // x at full resolution, voxel pairs
-  // Blocks per axis of a memory's grid (dimm4's x has twice as many).
-  localparam int unsigned BlockBits  = DimBits - 3 + Dimm,
+  localparam int unsigned Dimm       = (Organisation == 1) ? 1 : 0,  // voxel pairs in x
+  localparam int unsigned Linear     = (Organisation == 3) ? 1 : 0,
+  // The layout's extent per axis: blocks of a memory's grid (dimm4's x has twice as many), or
+  // in linear the stored volume's words.
+  localparam int unsigned BlockBits  = (Linear != 0) ? DimBits + 1 : DimBits - 3 + Dimm,
   localparam int unsigned Memories   = 8 >> Dimm,
   localparam int unsigned WordBits   = 32 << Dimm,
   localparam int unsigned ReqWidth   = TagBits + 3 * DimBits + 4,
@@ -99,19 +107,22 @@ module dmvr_voxel_memory #(
   output logic [Memories*32-1:0]         row_misses_o,
   output logic [Memories*32-1:0]         refreshes_o,
   output logic [Memories*32-1:0]         stall_cycles_o,
-  output logic [Memories*32-1:0]         refresh_cycles_o
+  output logic [Memories*32-1:0]         refresh_cycles_o,
+  output logic [1:0]                     organisation_o  // the Organisation parameter
 );
 
-  if (Organisation > 1 || DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 ||
+  if (Organisation == 2 || Organisation > 3 || DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 ||
       VoxelDepth < 2) begin : g_bad_params
-    $error("dmvr_voxel_memory: needs Organisation 0..1, DimBits 5..12, TagBits >= 1, ",
+    $error("dmvr_voxel_memory: needs Organisation 0, 1 or 3, DimBits 5..12, TagBits >= 1, ",
            "FIFO depths >= 2");
   end
 
   localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + WordBits;
   localparam int unsigned LocalBits   = DimBits;        // (base + 1) >> 1 < 2^DimBits
-  // The block index modulo 2^IndexBits: exact, since the layout's blocks fit the rows.
-  localparam int unsigned IndexBits   = RowBits + BankBits;
+  // The block index (linear: word index) modulo 2^IndexBits: exact, since the layout fits.
+  localparam int unsigned IndexBits   = RowBits + BankBits + ((Linear != 0) ? ColBits + 3 : 0);
+  localparam int unsigned BlockShift  = (Linear != 0) ? 0 : 3;  // local coordinate to block
+  localparam logic [1:0]  OrganisationId = (Linear != 0) ? 2'd3 : (Dimm != 0) ? 2'd1 : 2'd0;
 
   // ---- the request, behind a skid buffer ----
   logic                 head_valid, head_take;
@@ -138,21 +149,26 @@ module dmvr_voxel_memory #(
                         head[TagBits] && Dimm == 0};
 
   // ---- per memory: its word's address, the address FIFO, the controller ----
-  logic [Memories-1:0] addr_ready, addr_room, voxel_valid;
-  logic [Memories*WordBits-1:0] voxel_word;  // bits 32·s: the voxel whose d ^ parity is s
+  logic [Memories-1:0] addr_ready, addr_room, voxel_valid, voxel_take;
+  logic [Memories*WordBits-1:0] voxel_word;  // bits 32·s: the voxel whose lane is s
   logic                 tag_ready, all_addr_ready;
   logic [2:0]           wr_memory;
   logic                 wr_exists;  // the organisation has memory wr_memory
   logic [Memories-1:0]  ctrl_up;
-  logic                 tag_valid, rsp_take, out_ready;
+  logic                 tag_valid, tag_push, rsp_take, out_ready;
+  logic                 issue;      // a pass of the head sample goes to the address FIFOs
+  logic [1:0]           issue_pass, issue_last;  // linear: the pass, the sample's last one
 
   assign wr_memory      = wr_head[2:0];
   assign all_addr_ready = &addr_room;
-  // A write goes first; a read needs room in all address FIFOs and the tag FIFO.
+  // A write goes first; a read needs room in all address FIFOs and, first pass, the tag FIFO.
   assign wr_exists = (wr_memory >> $clog2(Memories)) == 3'd0;
   assign wr_take   = wr_head_valid &&
                      (!wr_exists || addr_ready[wr_memory[$clog2(Memories)-1:0]]);
-  assign head_take = head_valid && !wr_head_valid && all_addr_ready && tag_ready;
+  assign issue     = head_valid && !wr_head_valid && all_addr_ready &&
+                     (issue_pass != 2'd0 || tag_ready);
+  assign tag_push  = issue && issue_pass == 2'd0;
+  assign head_take = issue && issue_pass == issue_last;
 
   // ---- the word's address ----
   // Memory m holds the neighbour base + d with d_a = m_a ^ base_a[0], at local coordinate
@@ -166,29 +182,33 @@ module dmvr_voxel_memory #(
   logic [3*BlockBits-1:0] head_block;  // B
   logic [2:0]             head_edge;   // L_a & 7 == 7
   logic [BlockBits-1:0]   half_x, half_y;
+  logic                   bank_map;
   logic [IndexBits-1:0]   step_y, step_z, term_x, term_y, term_z;
 
   always_comb begin
     logic [LocalBits-1:0] l;
     for (int a = 0; a < 3; a++) begin
-      l = (a == 0 && Dimm != 0) ? head[TagBits +: DimBits]
-                                : LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
+      l = (Linear != 0 || (a == 0 && Dimm != 0))
+            ? head[TagBits + a * DimBits +: DimBits]
+            : LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
       head_low[a * 3 +: 3] = l[2:0];
-      head_block[a * BlockBits +: BlockBits] = BlockBits'(l >> 3);
+      // Linear: the coordinates themselves, so that the terms below sum to the word index.
+      head_block[a * BlockBits +: BlockBits] = BlockBits'({1'b0, l} >> BlockShift);
       head_edge[a] = &l[2:0];
     end
   end
   assign half_x = BlockBits'(({1'b0, cfg_blocks_x_i} + 1'b1) >> 1);
   assign half_y = BlockBits'(({1'b0, cfg_blocks_y_i} + 1'b1) >> 1);
-  // Three multipliers, their operands chosen by the bank map.
+  // Three multipliers, their operands chosen by the bank map (linear has none).
+  assign bank_map = cfg_bank_map_i && Linear == 0;
   always_comb begin
     logic [IndexBits-1:0] ax, ay, by;
-    ax     = cfg_bank_map_i ? IndexBits'(half_x) : IndexBits'(cfg_blocks_x_i);
-    ay     = cfg_bank_map_i ? IndexBits'(half_y) : IndexBits'(cfg_blocks_y_i);
-    by     = IndexBits'(head_block[BlockBits +: BlockBits]) >> cfg_bank_map_i;
+    ax     = bank_map ? IndexBits'(half_x) : IndexBits'(cfg_blocks_x_i);
+    ay     = bank_map ? IndexBits'(half_y) : IndexBits'(cfg_blocks_y_i);
+    by     = IndexBits'(head_block[BlockBits +: BlockBits]) >> bank_map;
     step_y = ax;
     step_z = ax * ay;
-    term_x = IndexBits'(head_block[0 +: BlockBits]) >> cfg_bank_map_i;
+    term_x = IndexBits'(head_block[0 +: BlockBits]) >> bank_map;
     term_y = ax * by;
     term_z = step_z * IndexBits'(head_block[2 * BlockBits +: BlockBits]);
   end
@@ -196,7 +216,7 @@ module dmvr_voxel_memory #(
   // Memory m's word {column, row, bank}, LSB first, from the shared terms above (sy, sz the
   // steps, tx, ty, tz the terms).
   function automatic logic [ColBits+RowBits+BankBits-1:0] locate(
-      input logic [2:0] m, input logic [2:0] parity, input logic bank_map,
+      input logic [2:0] m, input logic [2:0] parity, input logic xy,
       input logic [8:0] low, input logic [3*BlockBits-1:0] block,
       input logic [2:0] edge_of, input logic [IndexBits-1:0] sy, sz, tx, ty, tz);
     logic [2:0]           carry, crossed, column_x, column_y, column_z;
@@ -209,11 +229,11 @@ module dmvr_voxel_memory #(
     column_y = low[3 +: 3] + 3'(carry[1]);
     column_z = low[6 +: 3] + 3'(carry[2]);
     // The xy map halves bx and by: a crossing adds to the half only from an odd block.
-    odd   = {block[BlockBits], block[0]} | {2{~bank_map}};
+    odd   = {block[BlockBits], block[0]} | {2{~xy}};
     add_x = crossed[0] & odd[0];
     index = tx + IndexBits'(add_x) + ty + ((crossed[1] & odd[1]) ? sy : '0) + tz +
             (crossed[2] ? sz : '0);
-    if (!bank_map) begin
+    if (!xy) begin
       locate = {column_z, column_y, column_x, RowBits'(index >> BankBits), index[BankBits-1:0]};
     end else begin
       locate = {column_z, column_y, column_x, RowBits'(index), block[BlockBits] ^ crossed[1],
@@ -221,10 +241,94 @@ module dmvr_voxel_memory #(
     end
   endfunction
 
+  // Linear: how many of the neighbours before d (in d order) have d's memory, per d; each pair
+  // {k, k + 1} of the offsets k = 0, X, XY, X + XY adds at most one to a memory, so 0..3.
+  function automatic logic [15:0] ranks_of(input logic [23:0] memory_of);
+    logic [1:0] r;
+    for (int d = 0; d < 8; d++) begin
+      r = 2'd0;
+      for (int e = 0; e < 8; e++) begin
+        if (e < d && memory_of[3 * e +: 3] == memory_of[3 * d +: 3]) r = r + 2'd1;
+      end
+      ranks_of[2 * d +: 2] = r;
+    end
+  endfunction
+  function automatic logic [1:0] last_of(input logic [15:0] rank);
+    last_of = 2'd0;
+    for (int d = 0; d < 8; d++) begin
+      if (rank[2 * d +: 2] > last_of) last_of = rank[2 * d +: 2];
+    end
+  endfunction
+
+  // Per memory its word {column, row, bank} in this pass, and whether it has one.
+  localparam int unsigned LocBits  = ColBits + RowBits + BankBits;
+  localparam int unsigned LaneBits = (Linear != 0) ? 24 : 3;  // kept with the tag
+  logic [Memories*LocBits-1:0] pass_word;
+  logic [Memories-1:0]         pass_has_word;
+  logic [LaneBits-1:0]         head_lanes;  // linear: each neighbour's memory; else the parity
+
+  if (Linear != 0) begin : g_linear
+    // Neighbour d's word index i + dx + dy·X + dz·XY, i the terms' sum; memory m takes in pass
+    // p its neighbour of rank p.
+    localparam logic [IndexBits-1:0] One = 1;
+    logic [8*IndexBits-1:0] index;
+    logic [23:0]            memory_of;
+    logic [15:0]            rank;
+
+    always_comb begin
+      logic [IndexBits-1:0] i;
+      for (int d = 0; d < 8; d++) begin
+        i = term_x + term_y + term_z + (((d & 1) != 0) ? One : '0) +
+            (((d & 2) != 0) ? step_y : '0) + (((d & 4) != 0) ? step_z : '0);
+        index[d * IndexBits +: IndexBits] = i;
+        memory_of[3 * d +: 3] = i[2:0];
+      end
+    end
+    assign rank       = ranks_of(memory_of);
+    assign issue_last = last_of(rank);
+    assign head_lanes = memory_of;
+
+    always_comb begin
+      logic [IndexBits-4:0] j;  // the word within its memory
+      j             = '0;
+      pass_word     = '0;
+      pass_has_word = '0;
+      for (int m = 0; m < 8; m++) begin
+        for (int d = 0; d < 8; d++) begin
+          if (memory_of[3 * d +: 3] == 3'(m) && rank[2 * d +: 2] == issue_pass) begin
+            j = index[d * IndexBits + 3 +: IndexBits - 3];
+            pass_has_word[m] = 1'b1;
+            pass_word[m * LocBits +: LocBits] = {j[ColBits-1:0],
+                                                 j[ColBits + BankBits +: RowBits],
+                                                 j[ColBits +: BankBits]};
+          end
+        end
+      end
+    end
+
+    always_ff @(posedge clk_i) begin
+      if (rst_i) issue_pass <= 2'd0;
+      else if (issue) issue_pass <= head_take ? 2'd0 : issue_pass + 2'd1;
+    end
+
+    logic unused_linear;
+    assign unused_linear = ^{head_low, head_edge, head_parity, half_x, half_y};
+  end else begin : g_cubic
+    for (genvar m = 0; m < Memories; m++) begin : g_word
+      localparam logic [2:0] Lanes = m << Dimm;  // the (dz, dy, dx) pattern locate() takes
+      assign pass_word[m * LocBits +: LocBits] =
+          locate(Lanes, head_parity, bank_map, head_low, head_block, head_edge, step_y, step_z,
+                 term_x, term_y, term_z);
+    end
+    assign pass_has_word = '1;
+    assign issue_pass    = 2'd0;
+    assign issue_last    = 2'd0;
+    assign head_lanes    = head_parity;
+  end
+
   for (genvar m = 0; m < Memories; m++) begin : g_memory
     localparam logic [2:0] Index = m;
-    localparam logic [2:0] Lanes = m << Dimm;  // the (dz, dy, dx) pattern locate() takes
-    logic [ColBits+RowBits+BankBits-1:0] word;
+    logic [LocBits-1:0]   word;
     logic [CtrlReqBits-1:0] read_req, write_req, fifo_in;
     logic                 push, fifo_valid, ctrl_ready;
     logic [CtrlReqBits-1:0] fifo_out;
@@ -232,15 +336,14 @@ module dmvr_voxel_memory #(
     logic [WordBits:0]    rsp;  // word, the controller's tag (unused)
     logic                 unused_tag;
 
-    assign word = locate(Lanes, head_parity, cfg_bank_map_i, head_low, head_block, head_edge,
-                         step_y, step_z, term_x, term_y, term_z);
+    assign word = pass_word[m * LocBits +: LocBits];
 
     // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
     assign read_req  = {{WordBits{1'b0}}, 1'b0, word, 1'b0};
     assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: WordBits], 1'b0,
                         wr_head[3 + BankBits + RowBits +: ColBits],
                         wr_head[3 + BankBits +: RowBits], wr_head[3 +: BankBits], 1'b1};
-    assign push      = (wr_take && wr_memory == Index) || head_take;
+    assign push      = (wr_take && wr_memory == Index) || (issue && pass_has_word[m]);
     assign fifo_in   = wr_take ? write_req : read_req;
 
     dmvr_fifo_sync #(.Width(CtrlReqBits), .Depth(AddrDepth)) u_addr (
@@ -261,7 +364,7 @@ module dmvr_voxel_memory #(
       .cfg_cas_latency_i, .cfg_t_rcd_i, .cfg_t_rp_i, .cfg_t_ras_i, .cfg_t_rc_i, .cfg_t_rrd_i,
       .cfg_t_wr_i, .cfg_t_rfc_i, .cfg_t_mrd_i, .cfg_t_refi_i, .cfg_t_init_i,
       .req_valid_i(fifo_valid), .req_ready_o(ctrl_ready), .req_data_i(fifo_out),
-      .rsp_valid_o(voxel_valid[m]), .rsp_ready_i(rsp_take), .rsp_data_o(rsp),
+      .rsp_valid_o(voxel_valid[m]), .rsp_ready_i(voxel_take[m]), .rsp_data_o(rsp),
       .sd_cke_o(sd_cke_o[m]), .sd_cs_n_o(sd_cs_n_o[m]), .sd_ras_n_o(sd_ras_n_o[m]),
       .sd_cas_n_o(sd_cas_n_o[m]), .sd_we_n_o(sd_we_n_o[m]),
       .sd_ba_o(sd_ba_o[m * BankBits +: BankBits]), .sd_a_o(sd_a_o[m * RowBits +: RowBits]),
@@ -277,27 +380,68 @@ module dmvr_voxel_memory #(
     assign unused_tag = rsp[0];
   end
 
-  // ---- responses: the tag and base parity in request order, the eight voxels permuted ----
-  logic [TagBits+2:0]     tag_out;
+  // ---- responses: the tag and lanes in request order, the eight voxels permuted ----
+  // Each pass takes one word from every memory it needs (cubic8 and dimm4: one pass, all).
+  logic [TagBits+LaneBits-1:0] tag_out;
   logic [$clog2(TagDepth + 1)-1:0] unused_tag_level;
   logic [RspWidth-1:0]    response;
+  logic [23:0]            out_lane;   // per d, the 32-bit lane of voxel_word holding it
+  logic [15:0]            out_rank;   // per d, the pass that brings it
+  logic [1:0]             collect_pass, out_last;
+  logic [Memories-1:0]    need;       // the memories this pass takes a word from
+  logic [8*32-1:0]        collected;  // linear: the voxels of the passes before
+  logic                   pass_ready, out_final, pass_take;
 
-  dmvr_fifo_sync #(.Width(TagBits + 3), .Depth(TagDepth)) u_tag (
+  dmvr_fifo_sync #(.Width(TagBits + LaneBits), .Depth(TagDepth)) u_tag (
     .clk_i, .rst_i,
-    .in_valid_i(head_take), .in_ready_o(tag_ready), .in_data_i({head_parity, head_tag}),
+    .in_valid_i(tag_push), .in_ready_o(tag_ready), .in_data_i({head_lanes, head_tag}),
     .out_valid_o(tag_valid), .out_ready_i(rsp_take), .out_data_o(tag_out),
     .level_o(unused_tag_level)
   );
 
-  assign rsp_take = tag_valid && (&voxel_valid) && out_ready;
+  if (Linear != 0) begin : g_collect
+    assign out_lane = tag_out[TagBits +: 24];
+    assign out_rank = ranks_of(out_lane);
+    assign out_last = last_of(out_rank);
+    always_comb begin
+      need = '0;
+      for (int d = 0; d < 8; d++) begin
+        if (out_rank[2 * d +: 2] == collect_pass) need[out_lane[3 * d +: 3]] = 1'b1;
+      end
+    end
+    always_ff @(posedge clk_i) begin
+      if (rst_i) collect_pass <= 2'd0;
+      else if (pass_take) collect_pass <= out_final ? 2'd0 : collect_pass + 2'd1;
+      for (int d = 0; d < 8; d++) begin
+        if (pass_take && out_rank[2 * d +: 2] == collect_pass) begin
+          collected[32 * d +: 32] <= voxel_word[32 * out_lane[3 * d +: 3] +: 32];
+        end
+      end
+    end
+  end else begin : g_permute
+    always_comb begin
+      for (int d = 0; d < 8; d++) out_lane[3 * d +: 3] = 3'(d) ^ tag_out[TagBits +: 3];
+    end
+    assign out_rank     = '0;
+    assign out_last     = 2'd0;
+    assign need         = '1;
+    assign collect_pass = 2'd0;
+    assign collected    = '0;
+  end
+
+  assign pass_ready = tag_valid && &(voxel_valid | ~need);
+  assign out_final  = collect_pass == out_last;
+  assign pass_take  = pass_ready && (!out_final || out_ready);
+  assign rsp_take   = pass_ready && out_final && out_ready;
+  assign voxel_take = need & {Memories{pass_take}};
 
   always_comb begin
-    logic [2:0] source;  // the 32-bit lane of voxel_word holding neighbour d
     response = '0;
     response[0 +: TagBits] = tag_out[0 +: TagBits];
     for (int d = 0; d < 8; d++) begin
-      source = 3'(d) ^ tag_out[TagBits +: 3];
-      response[TagBits + d * 32 +: 32] = voxel_word[32 * source +: 32];
+      response[TagBits + d * 32 +: 32] =
+          out_rank[2 * d +: 2] == collect_pass ? voxel_word[32 * out_lane[3 * d +: 3] +: 32]
+                                               : collected[32 * d +: 32];
     end
   end
 
@@ -307,7 +451,8 @@ module dmvr_voxel_memory #(
     .out_valid_o(rsp_valid_o), .out_ready_i(rsp_ready_i), .out_data_o(rsp_data_o)
   );
 
-  assign ready_o = &ctrl_up;
+  assign ready_o        = &ctrl_up;
+  assign organisation_o = OrganisationId;
 
 `ifndef SYNTHESIS
   InHold: assert property (@(posedge clk_i) disable iff (rst_i)

@@ -3,7 +3,7 @@
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
 //   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
-//                (ideal), --organisation cubic8|dimm4, --cas-latency 2|3,
+//                (ideal), --organisation cubic8|dimm4|linear, --cas-latency 2|3,
 //                --bank-map linear|xy, --address-fifo N, --back-door (sdram), --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
@@ -151,11 +151,13 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
   args.cas_option = cmd->add_option("--cas-latency", args.cas_latency,
                                     "rtl --memory sdram: CAS latency, 2 (default) or 3")
                         ->check(CLI::IsMember({2u, 3u}));
+  std::vector<std::string> organisations;
+  for (const auto o : dmvr::rpu::rtl_organisations()) organisations.push_back(dmvr::to_string(o));
   args.organisation_option =
       cmd->add_option("--organisation", args.organisation,
-                      "rtl --memory sdram: cubic8 (default; eight memories of 32 bits) or dimm4 "
-                      "(four of 64 bits)")
-          ->check(CLI::IsMember({"cubic8", "dimm4"}));
+                      "rtl --memory sdram: cubic8 (default; eight memories of 32 bits), dimm4 "
+                      "(four of 64 bits) or linear (the baseline: eight, words in x order)")
+          ->check(CLI::IsMember(organisations));
   args.bank_map_option =
       cmd->add_option("--bank-map", args.bank_map,
                       "rtl --memory sdram: blocks to banks, linear (default) or xy")
@@ -226,8 +228,9 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   o.memory_latency = args.memory_latency;
   o.memory_reorder = args.memory_reorder;
   o.cas_latency = args.cas_latency;
-  o.organisation = args.organisation == "dimm4" ? dmvr::MemoryOrganisation::Dimm4
-                                                : dmvr::MemoryOrganisation::Cubic8;
+  for (const auto organisation : dmvr::rpu::rtl_organisations()) {
+    if (dmvr::to_string(organisation) == args.organisation) o.organisation = organisation;
+  }
   o.xy_bank_map = args.bank_map == "xy";
   o.address_fifo_limit = args.address_fifo;
   o.back_door = args.back_door;

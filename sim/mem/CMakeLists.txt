@@ -5,7 +5,8 @@ target_include_directories(dmvr_mem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(dmvr_mem_sim PUBLIC dmvr_harness)
 target_compile_options(dmvr_mem_sim PRIVATE -Wall -Wextra -Wpedantic)
 
-# dmvr_voxel_memory (hdl/mem): verilated with FST tracing in each organisation (cubic8, dimm4)
+# dmvr_voxel_memory (hdl/mem): verilated with FST tracing in each organisation (cubic8, dimm4,
+# linear)
 # for dmvr render --memory sdram and its unit test (the latter adds the netlist, tests/unit/mem).
 set(DMVR_VOXEL_MEMORY_HDL hdl/pkg/dmvr_fixed_pkg.sv hdl/common/dmvr_skid_buffer.sv
   hdl/common/dmvr_fifo_sync.sv hdl/mem/dmvr_sdram_ctrl.sv hdl/mem/dmvr_voxel_memory.sv
@@ -14,3 +15,5 @@ dmvr_verilate(dmvr_rtl_voxel_memory TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_mem
   PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 dmvr_verilate(dmvr_rtl_voxel_memory TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_dimm4 TRACE
   PARAMS Organisation=1 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+dmvr_verilate(dmvr_rtl_voxel_memory TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_linear TRACE
+  PARAMS Organisation=3 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})

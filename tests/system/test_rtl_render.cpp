@@ -86,18 +86,17 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 
 // The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs, the volume downloaded through
 // its write port) changes time, never results: every example scene equal to the fixed model in
-// both configurations and both organisations (cubic8 and dimm4, each once with CAS latency 2,
-// the linear bank map and full address FIFOs, once with 3, the xy map and FIFOs of one word),
-// with every SDRAM rule checked on the way.
+// both configurations and every organisation in RTL (each once with CAS latency 2, the linear
+// bank map and full address FIFOs, once with 3, the xy map, but for the linear baseline, which
+// has none, and FIFOs of one word), with every SDRAM rule checked on the way.
 TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
     const bool first_config = config == dmvr::rpu::rtl_configs().front();
     for (const fs::path& scene_file : example_scenes()) {
       const auto [scene, volume, fixed] = reference(scene_file, formats);
-      for (const auto organisation :
-           {dmvr::MemoryOrganisation::Cubic8, dmvr::MemoryOrganisation::Dimm4}) {
-        const bool second = first_config == (organisation == dmvr::MemoryOrganisation::Dimm4);
+      for (const auto organisation : dmvr::rpu::rtl_organisations()) {
+        const bool second = first_config == (organisation != dmvr::MemoryOrganisation::Cubic8);
         SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
                      dmvr::to_string(organisation));
         dmvr::rpu::RtlOptions options;
@@ -105,7 +104,7 @@ TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
         options.sdram = true;
         options.organisation = organisation;
         options.cas_latency = second ? 3 : 2;
-        options.xy_bank_map = second;
+        options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
         options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
         const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
         ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
@@ -269,6 +268,9 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model rtl --back-door -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --organisation dimm4 -o " + out,
        "are for --memory sdram"},
+      {"render " + scene + " --model rtl --memory sdram --organisation linear --bank-map xy -o " +
+           out,
+       "has no bank map"},
   };
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);

@@ -23,8 +23,9 @@ dmvr_add_unit_test(dmvr_sdram_ctrl LIBRARIES dmvr_rtl_mem dmvr_mem_sim
 target_include_directories(test_dmvr_sdram_ctrl PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_sdram_ctrl TOP dmvr_sdram_ctrl PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
 
-# dmvr_voxel_memory: cubic8 (eight controllers) and dimm4 (four, 64 bits), verilated in sim/mem
-# for the dmvr program too; their Yosys xc7 netlists; synthesis of both for xc7 and xcv.
+# dmvr_voxel_memory: cubic8 (eight controllers), dimm4 (four, 64 bits) and the linear baseline
+# (eight), verilated in sim/mem for the dmvr program too; their Yosys xc7 netlists; synthesis of
+# each for xc7 and xcv.
 set(voxel_memory_defs)
 set(voxel_memory_libs dmvr_rtl_voxel_memory)
 if(DMVR_NETLIST_TESTS)
@@ -32,6 +33,8 @@ if(DMVR_NETLIST_TESTS)
     NETLIST xc7 PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
   dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_dimm4_netlist
     NETLIST xc7 PARAMS Organisation=1 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+  dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_linear_netlist
+    NETLIST xc7 PARAMS Organisation=3 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
   set(voxel_memory_defs DMVR_NETLIST)
   list(APPEND voxel_memory_libs dmvr_rtl_mem)
 endif()
@@ -42,4 +45,6 @@ target_include_directories(test_dmvr_voxel_memory PRIVATE ${CMAKE_SOURCE_DIR}/te
 dmvr_add_synth(dmvr_voxel_memory TOP dmvr_voxel_memory PARAMS DimBits=12
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 dmvr_add_synth(dmvr_voxel_memory_dimm4 TOP dmvr_voxel_memory PARAMS Organisation=1 DimBits=12
+  SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+dmvr_add_synth(dmvr_voxel_memory_linear TOP dmvr_voxel_memory PARAMS Organisation=3 DimBits=12
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})

@@ -1,26 +1,30 @@
 // Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl, or on
-// four of 64 bits in dimm4) on simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The
+// four of 64 bits in dimm4, or the linear baseline's words on eight) on simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The
 // volume goes in through the host write port and every word reads back from the SDRAMs' rows
 // where dmvr::VoxelLayout puts it;
 // then random samples (scattered, and walking like rays, for row hits) with random request
 // idles and response stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base,
 // in order with their tags, in CAS latency 2 and 3, both bank maps and address FIFO limits of 1,
-// 3 and 8 words, at volume sizes odd and even, in both organisations, and on their Yosys xc7
-// netlists.
+// 3 and 8 words, at volume sizes odd and even (the linear baseline's samples in one to four
+// passes), in every organisation, and on their Yosys xc7 netlists.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <iterator>
 #include <tuple>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "Vdmvr_voxel_memory.h"
 #include "Vdmvr_voxel_memory_dimm4.h"
+#include "Vdmvr_voxel_memory_linear.h"
 #ifdef DMVR_NETLIST
 #include "Vdmvr_voxel_memory_netlist.h"
 #include "Vdmvr_voxel_memory_dimm4_netlist.h"
+#include "Vdmvr_voxel_memory_linear_netlist.h"
 #endif
 #include "dmvr/fixed/sample_address.h"
 #include "dmvr/harness/random.h"
@@ -63,7 +67,8 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   config.organisation = organisation;
   config.timing.t_init = 200;
   config.cas_latency = c.cas_latency;
-  config.bank_map = c.bank_map;
+  // The linear baseline has no bank map.
+  config.bank_map = organisation == MemoryOrganisation::Linear ? BankMap::Linear : c.bank_map;
   config.t_refi = 300;  // refreshes often, so that they meet the traffic
   config.address_fifo_limit = c.address_fifo_limit;
   SdramVoxelMemory<V> memory(name, rng.next(), voxels, config, kTagBits, kDimBits,
@@ -86,6 +91,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   Vec3i base{0, 0, 0};
   bool have = false;
   unsigned sent = 0, tag = 0;
+  std::uint64_t sample_words = 0;  // the words the samples read, from the layout
   dmvr::sim::Watchdog watchdog(name, 5000);
   watchdog.cycle(memory.cycle(), true);  // from the end of the download
   while (sent < samples || !expected.empty()) {
@@ -112,6 +118,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     }
     if (req_fire) {
       expected.emplace_back(tag, voxels.read_neighbours(dmvr::neighbour_box(base, c.dims)));
+      sample_words += memory.layout().neighbourhood(base).words.size();
       have = false;
       ++sent;
     }
@@ -135,8 +142,9 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     EXPECT_EQ(sdram.unwritten_reads, 0u) << "memory " << m;
     columns += sdram.read_words + sdram.write_words;
   }
-  // Every sample reads one word of each memory; the download wrote each word once.
-  EXPECT_EQ(columns, memory.memories() * std::uint64_t{samples} + checked);
+  // Each sample's words are read once each; the download wrote each word once.
+  EXPECT_EQ(sample_words, (organisation == MemoryOrganisation::Dimm4 ? 4u : 8u) * samples);
+  EXPECT_EQ(columns, sample_words + checked);
   EXPECT_LE(r.row_hits, columns);
   return r;
 }
@@ -151,9 +159,11 @@ void PrintTo(const Point& p, std::ostream* os) { *os << p.name; }
 const std::vector<Point> kPoints = {
     {"rtl", &run<Vdmvr_voxel_memory, MemoryOrganisation::Cubic8>},
     {"rtl_dimm4", &run<Vdmvr_voxel_memory_dimm4, MemoryOrganisation::Dimm4>},
+    {"rtl_linear", &run<Vdmvr_voxel_memory_linear, MemoryOrganisation::Linear>},
 #ifdef DMVR_NETLIST
     {"netlist", &run<Vdmvr_voxel_memory_netlist, MemoryOrganisation::Cubic8>},
     {"netlist_dimm4", &run<Vdmvr_voxel_memory_dimm4_netlist, MemoryOrganisation::Dimm4>},
+    {"netlist_linear", &run<Vdmvr_voxel_memory_linear_netlist, MemoryOrganisation::Linear>},
 #endif
 };
 
@@ -163,6 +173,15 @@ const std::vector<Case> kCases = {
     {"wide_cl2_xy_walk_fifo3", {40, 18, 5}, 2, BankMap::Xy, true, 3},
     {"flat_cl3_xy_scatter", {33, 2, 1}, 3, BankMap::Xy, false, 8},
 };
+// Stored lines of 16 words: the linear baseline puts each sample's words in two memories, four
+// each, so four passes (the cases above take one, three, two and two).
+const Case kLines16 = {"lines16_cl2_linear_walk_fifo2", {15, 6, 4}, 2, BankMap::Linear, true, 2};
+std::vector<Point> linear_points() {
+  std::vector<Point> points;
+  std::copy_if(kPoints.begin(), kPoints.end(), std::back_inserter(points),
+               [](const Point& p) { return std::string_view(p.name).ends_with("linear"); });
+  return points;
+}
 
 class VoxelMemory : public testing::TestWithParam<
                         std::tuple<Point, Case, dmvr::sim::TrafficProfile>> {};
@@ -174,7 +193,8 @@ TEST_P(VoxelMemory, SamplesReadTheirEightNeighbours) {
   EXPECT_GT(r.row_hits, 0u);
 }
 
-// The organisation asked for must be the model's: dimm4's four memories are not cubic8's eight.
+// The organisation asked for must be the model's: dimm4's four memories are not cubic8's eight,
+// and the linear baseline's eight are not cubic8's. The linear baseline has no bank map.
 TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
   std::vector<std::uint32_t> words(8, 0);
   const dmvr::VoxelMemory voxels{{2, 2, 2}, &words};
@@ -187,11 +207,29 @@ TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
   EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory>("cubic8", 1, voxels, config, kTagBits,
                                                    kDimBits),
                dmvr::Error);
+  config.organisation = MemoryOrganisation::Linear;
+  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory>("cubic8", 1, voxels, config, kTagBits,
+                                                   kDimBits),
+               dmvr::Error);
+  config.bank_map = BankMap::Xy;
+  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_linear>("linear", 1, voxels, config, kTagBits,
+                                                          kDimBits),
+               dmvr::Error);
+  config.bank_map = BankMap::Linear;
+  EXPECT_NO_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_linear>("linear", 1, voxels, config,
+                                                             kTagBits, kDimBits));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Mem, VoxelMemory,
     testing::Combine(testing::ValuesIn(kPoints), testing::ValuesIn(kCases),
+                     testing::Values(dmvr::unit::kTrafficProfiles[0],
+                                     dmvr::unit::kTrafficProfiles[3],
+                                     dmvr::unit::kTrafficProfiles[4])),
+    dmvr::unit::ParamName());
+INSTANTIATE_TEST_SUITE_P(
+    MemLinear, VoxelMemory,
+    testing::Combine(testing::ValuesIn(linear_points()), testing::Values(kLines16),
                      testing::Values(dmvr::unit::kTrafficProfiles[0],
                                      dmvr::unit::kTrafficProfiles[3],
                                      dmvr::unit::kTrafficProfiles[4])),

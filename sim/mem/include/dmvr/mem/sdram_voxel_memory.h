@@ -1,6 +1,6 @@
 // dmvr::sim::SdramVoxelMemory<V>: the RPU's memory port answered by the verilated
-// dmvr_voxel_memory (hdl/mem; model V is verilated in the config's organisation, cubic8 or
-// dimm4) on its simulated SDRAMs (dmvr/mem/sdram.h), with the same calls as
+// dmvr_voxel_memory (hdl/mem; model V is verilated in the config's organisation, cubic8,
+// dimm4 or linear) on its simulated SDRAMs (dmvr/mem/sdram.h), with the same calls as
 // dmvr::sim::IdealMemory, so the RPU's harness drives either alike:
 //   req_ready(), rsp_valid(), rsp_tag(), rsp_words() (state only) and, at each edge,
 //   step(req_fire, tag, base, rsp_fire).
@@ -95,11 +95,8 @@ class SdramVoxelMemory {
         layout_(layout_config(config), voxels.dims), memories_(layout_.memories()),
         word_bits_(layout_.word_bits()), sim_(name, seed, std::move(trace)) {
     V& d = sim_.dut();
-    // The counters' width tells the model's memories (a Verilator port is words of 32 bits).
-    if (memories_ > kMaxMemories || sizeof(d.row_hits_o) * 8 != 32 * memories_) {
-      throw Error(name + ": the model has " + std::to_string(sizeof(d.row_hits_o) / 4) +
-                  " memories, organisation " + to_string(config.organisation) + " has " +
-                  std::to_string(memories_));
+    if (config.organisation == MemoryOrganisation::Linear && config.bank_map != BankMap::Linear) {
+      throw Error(name + ": the linear baseline has no bank map (its rows follow the words)");
     }
     for (unsigned m = 0; m < memories_; ++m) {
       std::string memory_name = "m";  // (not "m" + ...: a GCC 12 -Wrestrict false positive)
@@ -110,8 +107,12 @@ class SdramVoxelMemory {
     }
     set_timing_ports(d, config.timing, config.cas_latency, config.t_refi);
     d.cfg_bank_map_i = config.bank_map == BankMap::Xy;
-    d.cfg_blocks_x_i = static_cast<unsigned>(layout_.blocks()[0]);
-    d.cfg_blocks_y_i = static_cast<unsigned>(layout_.blocks()[1]);
+    // The layout's extent: blocks per axis, or the linear baseline's words per line and slice.
+    const Vec3i& extent = config.organisation == MemoryOrganisation::Linear
+                              ? layout_.local_dims()
+                              : layout_.blocks();
+    d.cfg_blocks_x_i = static_cast<unsigned>(extent[0]);
+    d.cfg_blocks_y_i = static_cast<unsigned>(extent[1]);
     if (config.address_fifo_limit < 1 || config.address_fifo_limit > kAddressFifoDepth) {
       throw Error("address FIFO limit " + std::to_string(config.address_fifo_limit) +
                   ": must be 1.." + std::to_string(kAddressFifoDepth));
@@ -121,6 +122,11 @@ class SdramVoxelMemory {
     d.rsp_ready_i = 0;
     d.wr_valid_i = 0;
     sim_.reset();  // the SDRAMs' clock starts after the controllers' reset
+    const auto model_organisation = static_cast<MemoryOrganisation>(d.organisation_o);
+    if (model_organisation != config.organisation || memories_ > kMaxMemories) {
+      throw Error(name + ": the model is verilated for organisation " +
+                  to_string(model_organisation) + ", not " + to_string(config.organisation));
+    }
     frame_start_ = counters();
   }
 

@@ -25,7 +25,7 @@ struct RtlOptions {
   bool sdram = false;              // dmvr_voxel_memory on simulated SDRAMs, else the ideal one
   unsigned memory_latency = 8;     // ideal memory: cycles from request to response, >= 1
   bool memory_reorder = false;     // ideal memory: responses in random order
-  MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // sdram: cubic8 or dimm4
+  MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // sdram: rtl_organisations()
   unsigned cas_latency = 2;        // sdram: 2 or 3
   bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
   unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
@@ -42,6 +42,8 @@ struct RtlOptions {
 
 // The configurations verilated into this build (DMVR_RTL_CONFIGS).
 const std::vector<std::string>& rtl_configs();
+// The voxel memory's organisations in RTL (dmvr_voxel_memory's Organisation parameter).
+const std::vector<MemoryOrganisation>& rtl_organisations();
 
 // Throws dmvr::Error for a configuration that is not built, a trace pixel outside the image,
 // and when the RTL fails (an assertion, or no pixel for a long time: the watchdog names the
