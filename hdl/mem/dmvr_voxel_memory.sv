@@ -5,10 +5,10 @@
 //               request moved; one sample per cycle while every memory hits
 //   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
 //               sd_* the SDRAMs' pins (memory m at bits m·W), cfg_* timing, layout and
-//               the address FIFOs' limit, per-memory counters, ready_o, organisation_o
-//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (cubic8, dimm4,
-//               linear:
-//               where each word lives) with sim/mem's dmvr::sim::Sdram; responses equal
+//               the address FIFOs' limit and the word caches' enable, per-memory counters,
+//               ready_o, organisation_o
+//   Model     : cpp_model/include/dmvr/fixed/voxel_layout.h  dmvr::VoxelLayout (where each
+//               word lives) with sim/mem's dmvr::sim::Sdram; responses equal
 //               dmvr::VoxelMemory::read_neighbours()
 //   Test      : tests/unit/mem/test_dmvr_voxel_memory.cpp
 // Purpose: docs/interfaces.md §10.4. A request {tag, base x, y, z, level} reads, in cubic8, the
@@ -23,8 +23,9 @@
 // volume (X, Y = cfg_blocks_x/y, here words per line and lines per slice) lies in memory i & 7
 // at word j = i >> 3: column j & 511, bank (j >> 9) & 3, row j >> 11; two to four of a sample's
 // words may share a memory, so the sample is issued in passes, one word per memory each, and
-// its response collected in as many (one sample per pass count of cycles at best). The host writes the stored volume (one voxel more per axis, a copy of
-// the last) word by word: wr_data_i = memory [3], bank, row, column, word [32 or 64]; a write
+// its response collected in as many (at best one sample per pass count of cycles). The host
+// writes the stored volume (one voxel more per axis, a copy of the last) word by word:
+// wr_data_i = memory [3], bank, row, column, word [32 or 64]; a write
 // goes before a waiting read, the host writes only while no frame runs, and a write to a memory
 // the organisation lacks is dropped (an assertion in simulation). Per memory an address
 // FIFO (AddrDepth) before its dmvr_sdram_ctrl, whose response FIFO is the voxel FIFO
@@ -32,7 +33,9 @@
 // permuted into the order dx + 2·dy + 4·dz. A sample goes in only while every address FIFO,
 // less the word it passes on in that cycle, holds fewer than cfg_addr_limit_i words
 // (1..AddrDepth; 1 all but removes the FIFOs: the memories run nearly in step, one sample per
-// cycle while all hit).
+// cycle while all hit). With cfg_cache_i set, each memory's word cache (CacheWords words, fully
+// associative, the oldest replaced, emptied by a host write) serves the reads it holds without
+// the SDRAM; cache_hits_o counts them.
 `default_nettype none
 
 module dmvr_voxel_memory #(
@@ -43,6 +46,7 @@ module dmvr_voxel_memory #(
   parameter  int unsigned VoxelDepth = 8,
   parameter  int unsigned TagDepth   = 32,  // samples between request and response; more than
                                             // AddrDepth + VoxelDepth + 2 never stalls on it
+  parameter  int unsigned CacheWords = 4,   // per memory, 0 (none) or a power of two
   localparam int unsigned BankBits   = 2,
   localparam int unsigned RowBits    = 12,
   localparam int unsigned ColBits    = 9,
@@ -77,6 +81,7 @@ module dmvr_voxel_memory #(
   input  logic [BlockBits-1:0]           cfg_blocks_x_i,
   input  logic [BlockBits-1:0]           cfg_blocks_y_i,
   input  logic [LevelBits-1:0]           cfg_addr_limit_i,
+  input  logic                           cfg_cache_i,  // the word caches serve repeated reads
 
   input  logic                           req_valid_i,
   output logic                           req_ready_o,
@@ -108,13 +113,15 @@ module dmvr_voxel_memory #(
   output logic [Memories*32-1:0]         refreshes_o,
   output logic [Memories*32-1:0]         stall_cycles_o,
   output logic [Memories*32-1:0]         refresh_cycles_o,
+  output logic [Memories*32-1:0]         cache_hits_o,
   output logic [1:0]                     organisation_o  // the Organisation parameter
 );
 
-  if (Organisation == 2 || Organisation > 3 || DimBits < 5 || DimBits > 12 || TagBits < 1 || AddrDepth < 2 ||
-      VoxelDepth < 2) begin : g_bad_params
+  if (Organisation == 2 || Organisation > 3 || DimBits < 5 || DimBits > 12 || TagBits < 1 ||
+      AddrDepth < 2 || VoxelDepth < 2 || CacheWords == 1 ||
+      (CacheWords & (CacheWords - 1)) != 0) begin : g_bad_params
     $error("dmvr_voxel_memory: needs Organisation 0, 1 or 3, DimBits 5..12, TagBits >= 1, ",
-           "FIFO depths >= 2");
+           "FIFO depths >= 2, CacheWords 0 or a power of two >= 2");
   end
 
   localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + WordBits;
@@ -149,7 +156,7 @@ module dmvr_voxel_memory #(
                         head[TagBits] && Dimm == 0};
 
   // ---- per memory: its word's address, the address FIFO, the controller ----
-  logic [Memories-1:0] addr_ready, addr_room, voxel_valid, voxel_take;
+  logic [Memories-1:0] addr_ready, addr_room, order_ready, voxel_valid, voxel_take;
   logic [Memories*WordBits-1:0] voxel_word;  // bits 32·s: the voxel whose lane is s
   logic                 tag_ready, all_addr_ready;
   logic [2:0]           wr_memory;
@@ -160,7 +167,7 @@ module dmvr_voxel_memory #(
   logic [1:0]           issue_pass, issue_last;  // linear: the pass, the sample's last one
 
   assign wr_memory      = wr_head[2:0];
-  assign all_addr_ready = &addr_room;
+  assign all_addr_ready = &(addr_room & order_ready);
   // A write goes first; a read needs room in all address FIFOs and, first pass, the tag FIFO.
   assign wr_exists = (wr_memory >> $clog2(Memories)) == 3'd0;
   assign wr_take   = wr_head_valid &&
@@ -335,15 +342,19 @@ module dmvr_voxel_memory #(
     logic [LevelBits-1:0] level;
     logic [WordBits:0]    rsp;  // word, the controller's tag (unused)
     logic                 unused_tag;
+    logic                 lookup, hit;  // a read of this pass; found in the word cache
+    logic                 ctrl_valid, ctrl_take;
+    logic [WordBits-1:0]  ctrl_word;
 
-    assign word = pass_word[m * LocBits +: LocBits];
+    assign word   = pass_word[m * LocBits +: LocBits];
+    assign lookup = issue && pass_has_word[m];
 
     // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
     assign read_req  = {{WordBits{1'b0}}, 1'b0, word, 1'b0};
     assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: WordBits], 1'b0,
                         wr_head[3 + BankBits + RowBits +: ColBits],
                         wr_head[3 + BankBits +: RowBits], wr_head[3 +: BankBits], 1'b1};
-    assign push      = (wr_take && wr_memory == Index) || (issue && pass_has_word[m]);
+    assign push      = (wr_take && wr_memory == Index) || (lookup && !hit);
     assign fifo_in   = wr_take ? write_req : read_req;
 
     dmvr_fifo_sync #(.Width(CtrlReqBits), .Depth(AddrDepth)) u_addr (
@@ -364,7 +375,7 @@ module dmvr_voxel_memory #(
       .cfg_cas_latency_i, .cfg_t_rcd_i, .cfg_t_rp_i, .cfg_t_ras_i, .cfg_t_rc_i, .cfg_t_rrd_i,
       .cfg_t_wr_i, .cfg_t_rfc_i, .cfg_t_mrd_i, .cfg_t_refi_i, .cfg_t_init_i,
       .req_valid_i(fifo_valid), .req_ready_o(ctrl_ready), .req_data_i(fifo_out),
-      .rsp_valid_o(voxel_valid[m]), .rsp_ready_i(voxel_take[m]), .rsp_data_o(rsp),
+      .rsp_valid_o(ctrl_valid), .rsp_ready_i(ctrl_take), .rsp_data_o(rsp),
       .sd_cke_o(sd_cke_o[m]), .sd_cs_n_o(sd_cs_n_o[m]), .sd_ras_n_o(sd_ras_n_o[m]),
       .sd_cas_n_o(sd_cas_n_o[m]), .sd_we_n_o(sd_we_n_o[m]),
       .sd_ba_o(sd_ba_o[m * BankBits +: BankBits]), .sd_a_o(sd_a_o[m * RowBits +: RowBits]),
@@ -376,8 +387,83 @@ module dmvr_voxel_memory #(
       .refreshes_o(refreshes_o[m * 32 +: 32]), .stall_cycles_o(stall_cycles_o[m * 32 +: 32]),
       .refresh_cycles_o(refresh_cycles_o[m * 32 +: 32])
     );
-    assign voxel_word[m * WordBits +: WordBits] = rsp[WordBits:1];
+    assign ctrl_word  = rsp[WordBits:1];
     assign unused_tag = rsp[0];
+
+    if (CacheWords != 0) begin : g_cache
+      // The word cache: fully associative, the oldest word replaced, emptied by a host write.
+      // Tags change at the lookup and words at the response, both in request order, so a hit's
+      // word is in its slot by the time the hit reaches the response (every fill before it
+      // taken). The order FIFO says, per read, where its word comes from.
+      localparam int unsigned SlotBits = $clog2(CacheWords);
+      logic [CacheWords-1:0]          line_valid;
+      logic [CacheWords*LocBits-1:0]  line_tag;
+      logic [CacheWords*WordBits-1:0] line_word;
+      logic [WordBits-1:0]            cached_word;  // the word in slot order_slot
+      logic [SlotBits-1:0]            hit_slot, oldest, order_slot;
+      logic                           allocate, order_valid, order_hit, order_fill;
+      logic [$clog2(TagDepth + 1)-1:0] unused_order_level;
+      logic [31:0]                    hits;
+
+      always_comb begin
+        hit      = 1'b0;
+        hit_slot = '0;
+        for (int k = 0; k < CacheWords; k++) begin
+          if (cfg_cache_i && line_valid[k] && line_tag[k * LocBits +: LocBits] == word) begin
+            hit      = 1'b1;
+            hit_slot = SlotBits'(k);
+          end
+        end
+      end
+      assign allocate = lookup && !hit && cfg_cache_i;
+
+      dmvr_fifo_sync #(.Width(SlotBits + 2), .Depth(TagDepth)) u_order (
+        .clk_i, .rst_i,
+        .in_valid_i(lookup), .in_ready_o(order_ready[m]),
+        .in_data_i({hit ? hit_slot : oldest, hit, allocate}),
+        .out_valid_o(order_valid), .out_ready_i(voxel_take[m]),
+        .out_data_o({order_slot, order_hit, order_fill}), .level_o(unused_order_level)
+      );
+
+      // Slots by a loop of constant slices: Yosys 0.23 builds a variable part-select
+      // (slot * width) as a shifter over the whole array, several thousand LUTs here.
+      always_ff @(posedge clk_i) begin
+        for (int k = 0; k < CacheWords; k++) begin
+          if (rst_i || wr_take) line_valid[k] <= 1'b0;
+          else if (allocate && oldest == SlotBits'(k)) line_valid[k] <= 1'b1;
+          if (allocate && oldest == SlotBits'(k)) line_tag[k * LocBits +: LocBits] <= word;
+          if (voxel_take[m] && order_fill && order_slot == SlotBits'(k)) begin
+            line_word[k * WordBits +: WordBits] <= ctrl_word;
+          end
+        end
+        if (rst_i) oldest <= '0;
+        else if (allocate) oldest <= oldest + 1'b1;
+        if (rst_i) hits <= '0;
+        else if (lookup && hit) hits <= hits + 32'd1;
+      end
+
+      always_comb begin
+        cached_word = line_word[0 +: WordBits];
+        for (int k = 1; k < CacheWords; k++) begin
+          if (order_slot == SlotBits'(k)) cached_word = line_word[k * WordBits +: WordBits];
+        end
+      end
+      assign voxel_valid[m] = order_valid && (order_hit || ctrl_valid);
+      assign voxel_word[m * WordBits +: WordBits] = order_hit ? cached_word : ctrl_word;
+      assign ctrl_take = voxel_take[m] && !order_hit;
+      assign cache_hits_o[m * 32 +: 32] = hits;
+    end else begin : g_no_cache
+      assign hit            = 1'b0;
+      assign order_ready[m] = 1'b1;
+      assign voxel_valid[m] = ctrl_valid;
+      assign voxel_word[m * WordBits +: WordBits] = ctrl_word;
+      assign ctrl_take      = voxel_take[m];
+      assign cache_hits_o[m * 32 +: 32] = '0;
+    end
+  end
+  if (CacheWords == 0) begin : g_no_caches
+    logic unused_cache;
+    assign unused_cache = cfg_cache_i;
   end
 
   // ---- responses: the tag and lanes in request order, the eight voxels permuted ----

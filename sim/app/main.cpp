@@ -4,7 +4,8 @@
 //                [RTL]
 //   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
 //                (ideal), --organisation cubic8|dimm4|linear, --cas-latency 2|3,
-//                --bank-map linear|xy, --address-fifo N, --back-door (sdram), --seed N,
+//                --bank-map linear|xy, --address-fifo N, --back-door, --word-cache (sdram),
+//                --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
@@ -67,18 +68,20 @@ void write_json(const json& doc, const fs::path& file) {
   fs::rename(partial, file);
 }
 
-// The SDRAM voxel memory's keys (docs/interfaces.md §10.5): page_hit_ratio is row hits over the
-// memories' column accesses in the frame (each sample reads one word from each of the eight
-// memories; a word read again counts again); there is no word cache yet, so cache_hit_ratio is
-// null.
+// The SDRAM voxel memory's keys (docs/interfaces.md §10.5). Word reads are the words the
+// samples asked of the memories (a word read again counts again), each served by a word cache
+// or by an SDRAM column access: cache_hit_ratio is cache hits over word reads (null without the
+// caches), page_hit_ratio row hits over column accesses.
 json memory_json(const dmvr::MemoryStats& m) {
-  std::uint64_t hits = 0, misses = 0, accesses = 0;
+  std::uint64_t hits = 0, misses = 0, accesses = 0, cache_hits = 0;
   json memories = json::array();
   for (const dmvr::MemoryUnitStats& u : m.memories) {
     hits += u.row_hits;
     misses += u.row_misses;
+    cache_hits += u.cache_hits;
     for (const std::uint64_t a : u.bank_accesses) accesses += a;
-    memories.push_back({{"row_hits", u.row_hits},
+    memories.push_back({{"cache_hits", u.cache_hits},
+                        {"row_hits", u.row_hits},
                         {"row_misses", u.row_misses},
                         {"refreshes", u.refreshes},
                         {"stall_cycles", u.stall_cycles},
@@ -86,16 +89,24 @@ json memory_json(const dmvr::MemoryStats& m) {
                         {"bank_activates", u.bank_activates},
                         {"bank_accesses", u.bank_accesses}});
   }
+  const std::uint64_t reads = cache_hits + accesses;
+  const auto ratio = [](std::uint64_t n, std::uint64_t d) {
+    return d ? static_cast<double>(n) / static_cast<double>(d) : 0.0;
+  };
   return {{"memory", "sdram"},
           {"organisation", m.organisation},
           {"address_fifo_limit", m.address_fifo_limit},
+          {"word_cache", m.word_cache},
           {"volume_load", m.back_door ? "back_door" : "write_port"},
           {"load_cycles", m.load_cycles},
+          {"word_reads", reads},
+          {"cache_hits", cache_hits},
           {"memory_accesses", accesses},
           {"row_hits", hits},
           {"row_misses", misses},
-          {"page_hit_ratio", accesses ? static_cast<double>(hits) / accesses : 0.0},
-          {"cache_hit_ratio", nullptr},
+          {"page_hit_ratio", ratio(hits, accesses)},
+          {"cache_hit_ratio", m.word_cache ? json(ratio(cache_hits, reads)) : json(nullptr)},
+          {"cache_or_open_row_ratio", ratio(cache_hits + hits, reads)},
           {"memories", memories}};
 }
 
@@ -133,7 +144,7 @@ struct RtlArgs {
   std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
   unsigned memory_latency = 8, cas_latency = 2;
   unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
-  bool memory_reorder = false, back_door = false;
+  bool memory_reorder = false, back_door = false, word_cache = false;
   std::uint64_t seed = 1;
   std::string trace, trace_window, trace_pixel;
   CLI::Option* latency_option = nullptr;
@@ -142,6 +153,7 @@ struct RtlArgs {
   CLI::Option* bank_map_option = nullptr;
   CLI::Option* address_fifo_option = nullptr;
   CLI::Option* back_door_option = nullptr;
+  CLI::Option* word_cache_option = nullptr;
 };
 
 void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
@@ -171,6 +183,9 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
       "--back-door", args.back_door,
       "rtl --memory sdram: load the volume straight into the SDRAMs' rows (for studies), not "
       "through the write port");
+  args.word_cache_option = cmd->add_flag(
+      "--word-cache", args.word_cache,
+      "rtl --memory sdram: each memory's word cache (four words) serves repeated reads");
   args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
                                         "rtl: ideal memory latency in cycles (default 8)")
                             ->check(CLI::Range(1u, 100000u));
@@ -207,17 +222,18 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
                            args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
-                           args.back_door_option->count() > 0;
+                           args.back_door_option->count() > 0 ||
+                           args.word_cache_option->count() > 0;
   if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
     throw dmvr::Error(
-        "--memory*, --organisation, --cas-latency, --bank-map, --address-fifo, --back-door and "
-        "--trace* need the rtl model");
+        "--memory*, --organisation, --cas-latency, --bank-map, --address-fifo, --back-door, "
+        "--word-cache and --trace* need the rtl model");
   if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
     throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
   if (args.memory == "ideal" && sdram_given)
     throw dmvr::Error(
-        "--organisation, --cas-latency, --bank-map, --address-fifo and --back-door are for "
-        "--memory sdram");
+        "--organisation, --cas-latency, --bank-map, --address-fifo, --back-door and --word-cache "
+        "are for --memory sdram");
   if ((!args.trace_window.empty() || !args.trace_pixel.empty()) && args.trace.empty())
     throw dmvr::Error("--trace-window and --trace-pixel need --trace FILE.fst");
   if (!args.trace_window.empty() && !args.trace_pixel.empty())
@@ -234,6 +250,7 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   o.xy_bank_map = args.bank_map == "xy";
   o.address_fifo_limit = args.address_fifo;
   o.back_door = args.back_door;
+  o.word_cache = args.word_cache;
   o.seed = args.seed;
   o.trace_file = args.trace;
   if (!args.trace.empty()) check_writable_location(args.trace, "trace");

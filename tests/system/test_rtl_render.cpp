@@ -88,7 +88,7 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 // its write port) changes time, never results: every example scene equal to the fixed model in
 // both configurations and every organisation in RTL (each once with CAS latency 2, the linear
 // bank map and full address FIFOs, once with 3, the xy map, but for the linear baseline, which
-// has none, and FIFOs of one word), with every SDRAM rule checked on the way.
+// has none, FIFOs of one word and the word caches), with every SDRAM rule checked on the way.
 TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
@@ -106,21 +106,23 @@ TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
         options.cas_latency = second ? 3 : 2;
         options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
         options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
+        options.word_cache = second;
         const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
         ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
         const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-        std::uint64_t hits = 0, accesses = 0;
+        std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
         for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-          hits += m.row_hits;
-          for (const std::uint64_t a : m.bank_accesses) accesses += a;
+          served += m.row_hits + m.cache_hits;
+          reads += m.cache_hits;
+          for (const std::uint64_t a : m.bank_accesses) reads += a;
         }
         std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
-                    "%.3f page hits\n",
+                    "%.3f from a cache or an open row\n",
                     scene_file.stem().c_str(), config.c_str(),
                     dmvr::to_string(organisation).c_str(),
                     static_cast<unsigned long long>(hw.cycles),
                     static_cast<unsigned long long>(rtl.stats.samples),
-                    double(rtl.stats.samples) / double(hw.cycles), double(hits) / double(accesses));
+                    double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
         EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
         EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
         EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
@@ -129,7 +131,7 @@ TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
         EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
         EXPECT_EQ(hw.memory->memories.size(),
                   organisation == dmvr::MemoryOrganisation::Dimm4 ? 4u : 8u);
-        EXPECT_GT(accesses, 0u);
+        EXPECT_GT(reads, 0u);
       }
     }
   }
@@ -190,6 +192,8 @@ TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
   EXPECT_GT(ratio, 0.5);
   EXPECT_LE(ratio, 1.0);
   EXPECT_TRUE(stats["cache_hit_ratio"].is_null());
+  EXPECT_EQ(stats["word_cache"], false);
+  EXPECT_EQ(stats["cache_hits"], 0);
   EXPECT_GT(stats["frames_per_second_at_100mhz"].get<double>(), 0.0);
   EXPECT_EQ(stats["volume_load"], "write_port");
   EXPECT_GT(stats["load_cycles"].get<double>(), 0.0);
@@ -204,6 +208,7 @@ TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
     EXPECT_LT(m["stall_cycles"].get<std::uint64_t>(), cycles);
   }
   EXPECT_EQ(accesses, stats["memory_accesses"].get<std::uint64_t>());
+  EXPECT_EQ(stats["word_reads"], accesses);
 
   // Address FIFOs of one word, the volume by the back door: the same image, no faster.
   const auto step = dmvr::test::run(base + (dir_ / "step.png").string() +
@@ -217,6 +222,26 @@ TEST_F(RtlCli, SdramStatsAndImageAsTheIdealMemory) {
   EXPECT_EQ(step_stats["volume_load"], "back_door");
   EXPECT_EQ(step_stats["load_cycles"], 0);
   EXPECT_GE(step_stats["cycles"].get<std::uint64_t>(), cycles);
+
+  // The word caches: the same image, some word reads served without the SDRAM. (The reads are
+  // not the uncached run's: with another timing, other samples are issued past a ray's end.)
+  const auto cached = dmvr::test::run(base + (dir_ / "cache.png").string() +
+                                      " --memory sdram --word-cache --stats " +
+                                      (dir_ / "cache.json").string());
+  ASSERT_EQ(cached.status, 0) << cached.output;
+  EXPECT_TRUE(as_ideal("cache.png"));
+  nlohmann::json cache_stats;
+  std::ifstream(dir_ / "cache.json") >> cache_stats;
+  EXPECT_EQ(cache_stats["word_cache"], true);
+  const std::uint64_t cache_hits = cache_stats["cache_hits"].get<std::uint64_t>();
+  EXPECT_GT(cache_hits, 0u);
+  const std::uint64_t reads = cache_stats["word_reads"].get<std::uint64_t>();
+  EXPECT_EQ(cache_stats["memory_accesses"].get<std::uint64_t>() + cache_hits, reads);
+  EXPECT_DOUBLE_EQ(cache_stats["cache_hit_ratio"].get<double>(),
+                   static_cast<double>(cache_hits) / static_cast<double>(reads));
+  std::uint64_t per_memory = 0;
+  for (const auto& m : cache_stats["memories"]) per_memory += m["cache_hits"].get<std::uint64_t>();
+  EXPECT_EQ(per_memory, cache_hits);
 }
 
 TEST_F(RtlCli, CompareReportsRtlIdenticalToFixed) {
@@ -266,6 +291,7 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --address-fifo 2 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --back-door -o " + out, "are for --memory sdram"},
+      {"render " + scene + " --model rtl --word-cache -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --organisation dimm4 -o " + out,
        "are for --memory sdram"},
       {"render " + scene + " --model rtl --memory sdram --organisation linear --bank-map xy -o " +

@@ -22,10 +22,11 @@ struct StreamCycles {
   uint64_t stall = 0, idle = 0;
 };
 // The SDRAM voxel memory over one frame (rtl --memory sdram): per memory, the controller's
-// counts (docs/interfaces.md §10.3) and, per SDRAM bank, ACTIVEs and column accesses (READ +
-// WRITE).
+// counts (docs/interfaces.md §10.3), the word cache's hits and, per SDRAM bank, ACTIVEs and
+// column accesses (READ + WRITE).
 struct MemoryUnitStats {
-  uint64_t row_hits = 0, row_misses = 0, refreshes = 0, stall_cycles = 0, refresh_cycles = 0;
+  uint64_t row_hits = 0, row_misses = 0, refreshes = 0, stall_cycles = 0, refresh_cycles = 0,
+           cache_hits = 0;
   std::vector<uint64_t> bank_activates, bank_accesses;
 };
 struct MemoryStats {
@@ -33,6 +34,7 @@ struct MemoryStats {
   uint64_t load_cycles = 0;  // the volume download before the frame (not in `cycles`)
   bool back_door = false;    // the volume went straight into the rows: no load_cycles
   unsigned address_fifo_limit = 0;
+  bool word_cache = false;
   std::vector<MemoryUnitStats> memories;
 };
 struct HardwareStats {

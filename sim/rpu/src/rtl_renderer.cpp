@@ -152,6 +152,7 @@ void with_sdram(const VoxelMemory& voxels, const RtlOptions& options, sim::Rng& 
   config.bank_map = options.xy_bank_map ? BankMap::Xy : BankMap::Linear;
   config.address_fifo_limit = options.address_fifo_limit;
   config.back_door = options.back_door;
+  config.word_cache = options.word_cache;
   sim::SdramVoxelMemory<V> memory("dmvr_voxel_memory", rng.next(), voxels, config, kTagBits,
                                   kMemoryDimBits);
   memory.load();
@@ -202,11 +203,13 @@ MemoryStats frame_memory_stats(const sim::SdramVoxelMemory<V>& memory) {
   stats.organisation = to_string(memory.config().organisation);
   stats.address_fifo_limit = memory.config().address_fifo_limit;
   stats.back_door = memory.config().back_door;
+  stats.word_cache = memory.config().word_cache;
   const sim::SdramMemoryCounters c = memory.frame_counters();
   stats.load_cycles = c.load_cycles;
   for (unsigned m = 0; m < memory.memories(); ++m) {
     stats.memories.push_back({c.row_hits[m], c.row_misses[m], c.refreshes[m], c.stall_cycles[m],
-                              c.refresh_cycles[m], c.bank_activates[m], c.bank_accesses[m]});
+                              c.refresh_cycles[m], c.cache_hits[m], c.bank_activates[m],
+                              c.bank_accesses[m]});
   }
   return stats;
 }

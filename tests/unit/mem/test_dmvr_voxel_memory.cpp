@@ -1,18 +1,21 @@
 // Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl, or on
-// four of 64 bits in dimm4, or the linear baseline's words on eight) on simulated SDRAMs, through dmvr::sim::SdramVoxelMemory. The
-// volume goes in through the host write port and every word reads back from the SDRAMs' rows
-// where dmvr::VoxelLayout puts it;
-// then random samples (scattered, and walking like rays, for row hits) with random request
-// idles and response stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base,
-// in order with their tags, in CAS latency 2 and 3, both bank maps and address FIFO limits of 1,
-// 3 and 8 words, at volume sizes odd and even (the linear baseline's samples in one to four
-// passes), in every organisation, and on their Yosys xc7 netlists.
+// four of 64 bits in dimm4, or the linear baseline's words on eight) on simulated SDRAMs,
+// through dmvr::sim::SdramVoxelMemory. The volume goes in through the host write port and every
+// word reads back from the SDRAMs' rows where dmvr::VoxelLayout puts it; then random samples
+// (scattered, and walking like rays, for row hits) with random request idles and response
+// stalls get exactly dmvr::VoxelMemory::read_neighbours() of their base, in order with their
+// tags, in CAS latency 2 and 3, both bank maps, address FIFO limits of 1, 3 and 8 words and
+// with and without the word caches (their hits exactly a reference cache's), at volume sizes
+// odd and even (the linear baseline's samples in one to four passes), in every organisation,
+// and on their Yosys xc7 netlists.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <iterator>
+#include <numeric>
 #include <tuple>
 #include <string>
 #include <string_view>
@@ -50,11 +53,31 @@ struct Case {
   BankMap bank_map;
   bool walk;  // bases walk by small steps (rays) instead of jumping anywhere
   unsigned address_fifo_limit;
+  bool word_cache;
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 struct Result {
   std::uint64_t samples = 0, row_hits = 0, row_misses = 0;
+};
+
+// The reference of one memory's word cache: fully associative, the oldest word replaced.
+class WordCacheModel {
+ public:
+  bool read(const dmvr::WordLocation& w) {
+    if (std::find(lines_.begin(), lines_.end(), w) != lines_.end()) return true;
+    if (lines_.size() < dmvr::sim::kCacheWords) {
+      lines_.push_back(w);
+    } else {
+      lines_[oldest_] = w;
+      oldest_ = (oldest_ + 1) % dmvr::sim::kCacheWords;
+    }
+    return false;
+  }
+
+ private:
+  std::vector<dmvr::WordLocation> lines_;
+  unsigned oldest_ = 0;
 };
 
 template <class V, MemoryOrganisation organisation>
@@ -71,6 +94,7 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   config.bank_map = organisation == MemoryOrganisation::Linear ? BankMap::Linear : c.bank_map;
   config.t_refi = 300;  // refreshes often, so that they meet the traffic
   config.address_fifo_limit = c.address_fifo_limit;
+  config.word_cache = c.word_cache;
   SdramVoxelMemory<V> memory(name, rng.next(), voxels, config, kTagBits, kDimBits,
                              dmvr::sim::TraceRequest::from_env(name));
   memory.load();
@@ -92,6 +116,8 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   bool have = false;
   unsigned sent = 0, tag = 0;
   std::uint64_t sample_words = 0;  // the words the samples read, from the layout
+  std::array<WordCacheModel, SdramVoxelMemory<V>::kMaxMemories> caches;
+  std::array<std::uint64_t, SdramVoxelMemory<V>::kMaxMemories> cache_hits{};
   dmvr::sim::Watchdog watchdog(name, 5000);
   watchdog.cycle(memory.cycle(), true);  // from the end of the download
   while (sent < samples || !expected.empty()) {
@@ -118,7 +144,10 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     }
     if (req_fire) {
       expected.emplace_back(tag, voxels.read_neighbours(dmvr::neighbour_box(base, c.dims)));
-      sample_words += memory.layout().neighbourhood(base).words.size();
+      for (const dmvr::WordLocation& w : memory.layout().neighbourhood(base).words) {
+        ++sample_words;
+        if (c.word_cache && caches[w.memory].read(w)) ++cache_hits[w.memory];
+      }
       have = false;
       ++sent;
     }
@@ -140,11 +169,16 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
         << "memory " << m;
     EXPECT_LT(counters.stall_cycles[m], memory.cycle()) << "memory " << m;
     EXPECT_EQ(sdram.unwritten_reads, 0u) << "memory " << m;
-    columns += sdram.read_words + sdram.write_words;
+    EXPECT_EQ(counters.cache_hits[m], cache_hits[m]) << "memory " << m;
+    columns += sdram.read_words + sdram.write_words + cache_hits[m];
   }
-  // Each sample's words are read once each; the download wrote each word once.
+  // Each sample's words are read once each, from the SDRAM or a cache; the download wrote each
+  // word once.
   EXPECT_EQ(sample_words, (organisation == MemoryOrganisation::Dimm4 ? 4u : 8u) * samples);
   EXPECT_EQ(columns, sample_words + checked);
+  if (c.word_cache && c.walk) {
+    EXPECT_GT(std::accumulate(cache_hits.begin(), cache_hits.end(), std::uint64_t{0}), 0u);
+  }
   EXPECT_LE(r.row_hits, columns);
   return r;
 }
@@ -168,14 +202,15 @@ const std::vector<Point> kPoints = {
 };
 
 const std::vector<Case> kCases = {
-    {"odd_cl2_linear_walk", {13, 9, 6}, 2, BankMap::Linear, true, 8},
-    {"even_cl3_linear_scatter_fifo1", {16, 16, 16}, 3, BankMap::Linear, false, 1},
-    {"wide_cl2_xy_walk_fifo3", {40, 18, 5}, 2, BankMap::Xy, true, 3},
-    {"flat_cl3_xy_scatter", {33, 2, 1}, 3, BankMap::Xy, false, 8},
+    {"odd_cl2_linear_walk_cache", {13, 9, 6}, 2, BankMap::Linear, true, 8, true},
+    {"even_cl3_linear_scatter_fifo1", {16, 16, 16}, 3, BankMap::Linear, false, 1, false},
+    {"wide_cl2_xy_walk_fifo3", {40, 18, 5}, 2, BankMap::Xy, true, 3, false},
+    {"flat_cl3_xy_scatter_cache", {33, 2, 1}, 3, BankMap::Xy, false, 8, true},
 };
 // Stored lines of 16 words: the linear baseline puts each sample's words in two memories, four
 // each, so four passes (the cases above take one, three, two and two).
-const Case kLines16 = {"lines16_cl2_linear_walk_fifo2", {15, 6, 4}, 2, BankMap::Linear, true, 2};
+const Case kLines16 = {"lines16_cl2_linear_walk_fifo2_cache", {15, 6, 4}, 2, BankMap::Linear,
+                       true, 2, true};
 std::vector<Point> linear_points() {
   std::vector<Point> points;
   std::copy_if(kPoints.begin(), kPoints.end(), std::back_inserter(points),
@@ -195,44 +230,38 @@ TEST_P(VoxelMemory, SamplesReadTheirEightNeighbours) {
 
 // The organisation asked for must be the model's: dimm4's four memories are not cubic8's eight,
 // and the linear baseline's eight are not cubic8's. The linear baseline has no bank map.
-TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
+template <class V>
+void construct(const SdramMemoryConfig& config) {
   std::vector<std::uint32_t> words(8, 0);
   const dmvr::VoxelMemory voxels{{2, 2, 2}, &words};
-  SdramMemoryConfig config;
-  config.organisation = MemoryOrganisation::Cubic8;
-  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_dimm4>("dimm4", 1, voxels, config, kTagBits,
-                                                         kDimBits),
-               dmvr::Error);
-  config.organisation = MemoryOrganisation::Dimm4;
-  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory>("cubic8", 1, voxels, config, kTagBits,
-                                                   kDimBits),
-               dmvr::Error);
-  config.organisation = MemoryOrganisation::Linear;
-  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory>("cubic8", 1, voxels, config, kTagBits,
-                                                   kDimBits),
-               dmvr::Error);
-  config.bank_map = BankMap::Xy;
-  EXPECT_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_linear>("linear", 1, voxels, config, kTagBits,
-                                                          kDimBits),
-               dmvr::Error);
-  config.bank_map = BankMap::Linear;
-  EXPECT_NO_THROW(SdramVoxelMemory<Vdmvr_voxel_memory_linear>("linear", 1, voxels, config,
-                                                             kTagBits, kDimBits));
+  SdramVoxelMemory<V>("voxel_memory", 1, voxels, config, kTagBits, kDimBits);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Mem, VoxelMemory,
-    testing::Combine(testing::ValuesIn(kPoints), testing::ValuesIn(kCases),
-                     testing::Values(dmvr::unit::kTrafficProfiles[0],
-                                     dmvr::unit::kTrafficProfiles[3],
-                                     dmvr::unit::kTrafficProfiles[4])),
-    dmvr::unit::ParamName());
-INSTANTIATE_TEST_SUITE_P(
-    MemLinear, VoxelMemory,
-    testing::Combine(testing::ValuesIn(linear_points()), testing::Values(kLines16),
-                     testing::Values(dmvr::unit::kTrafficProfiles[0],
-                                     dmvr::unit::kTrafficProfiles[3],
-                                     dmvr::unit::kTrafficProfiles[4])),
-    dmvr::unit::ParamName());
+TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
+  SdramMemoryConfig config;
+  config.organisation = MemoryOrganisation::Cubic8;
+  EXPECT_THROW(construct<Vdmvr_voxel_memory_dimm4>(config), dmvr::Error);
+  config.organisation = MemoryOrganisation::Dimm4;
+  EXPECT_THROW(construct<Vdmvr_voxel_memory>(config), dmvr::Error);
+  config.organisation = MemoryOrganisation::Linear;
+  EXPECT_THROW(construct<Vdmvr_voxel_memory>(config), dmvr::Error);
+  config.bank_map = BankMap::Xy;
+  EXPECT_THROW(construct<Vdmvr_voxel_memory_linear>(config), dmvr::Error);
+  config.bank_map = BankMap::Linear;
+  EXPECT_NO_THROW(construct<Vdmvr_voxel_memory_linear>(config));
+}
+
+const std::vector<dmvr::sim::TrafficProfile> kTraffic = {dmvr::unit::kTrafficProfiles[0],
+                                                         dmvr::unit::kTrafficProfiles[3],
+                                                         dmvr::unit::kTrafficProfiles[4]};
+
+INSTANTIATE_TEST_SUITE_P(Mem, VoxelMemory,
+                         testing::Combine(testing::ValuesIn(kPoints), testing::ValuesIn(kCases),
+                                          testing::ValuesIn(kTraffic)),
+                         dmvr::unit::ParamName());
+INSTANTIATE_TEST_SUITE_P(MemLinear, VoxelMemory,
+                         testing::Combine(testing::ValuesIn(linear_points()),
+                                          testing::Values(kLines16), testing::ValuesIn(kTraffic)),
+                         dmvr::unit::ParamName());
 
 }  // namespace

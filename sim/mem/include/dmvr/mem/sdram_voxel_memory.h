@@ -28,6 +28,7 @@
 namespace dmvr::sim {
 
 constexpr unsigned kAddressFifoDepth = 8;  // dmvr_voxel_memory's AddrDepth (its default)
+constexpr unsigned kCacheWords = 4;        // and its CacheWords, per memory
 
 struct SdramMemoryConfig {
   MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // the model's (checked)
@@ -36,14 +37,15 @@ struct SdramMemoryConfig {
   unsigned t_refi = 1562;          // cycles between refreshes: 64 ms / 4096 rows at 100 MHz
   BankMap bank_map = BankMap::Linear;
   unsigned address_fifo_limit = kAddressFifoDepth;  // cfg_addr_limit_i: 1..kAddressFifoDepth
+  bool word_cache = false;         // cfg_cache_i: each memory's word cache serves repeated reads
   bool back_door = false;
 };
 
-// Per memory (the first memories() of 8): the controller's counters, and per bank the SDRAM's
-// ACTIVEs and column accesses.
+// Per memory (the first memories() of 8): the controller's counters, the word cache's hits, and
+// per bank the SDRAM's ACTIVEs and column accesses.
 struct SdramMemoryCounters {
   std::array<std::uint64_t, 8> row_hits{}, row_misses{}, refreshes{}, stall_cycles{},
-      refresh_cycles{};
+      refresh_cycles{}, cache_hits{};
   std::array<std::vector<std::uint64_t>, 8> bank_activates, bank_accesses;
   std::uint64_t load_cycles = 0;   // from the first write to the last in its SDRAM
 };
@@ -118,6 +120,7 @@ class SdramVoxelMemory {
                   ": must be 1.." + std::to_string(kAddressFifoDepth));
     }
     d.cfg_addr_limit_i = config.address_fifo_limit;
+    d.cfg_cache_i = config.word_cache;
     d.req_valid_i = 0;
     d.rsp_ready_i = 0;
     d.wr_valid_i = 0;
@@ -208,6 +211,7 @@ class SdramVoxelMemory {
       c.refreshes[m] = port_bits(d.refreshes_o, 32 * m, 32);
       c.stall_cycles[m] = port_bits(d.stall_cycles_o, 32 * m, 32);
       c.refresh_cycles[m] = port_bits(d.refresh_cycles_o, 32 * m, 32);
+      c.cache_hits[m] = port_bits(d.cache_hits_o, 32 * m, 32);
       c.bank_activates[m] = sdrams_[m]->counters().bank_activates;
       c.bank_accesses[m] = sdrams_[m]->counters().bank_columns;
     }
@@ -226,6 +230,7 @@ class SdramVoxelMemory {
       c.refreshes[m] = since(c.refreshes[m], frame_start_.refreshes[m]);
       c.stall_cycles[m] = since(c.stall_cycles[m], frame_start_.stall_cycles[m]);
       c.refresh_cycles[m] = since(c.refresh_cycles[m], frame_start_.refresh_cycles[m]);
+      c.cache_hits[m] = since(c.cache_hits[m], frame_start_.cache_hits[m]);
       for (std::size_t b = 0; b < c.bank_activates[m].size(); ++b) {
         c.bank_activates[m][b] -= frame_start_.bank_activates[m][b];
         c.bank_accesses[m][b] -= frame_start_.bank_accesses[m][b];

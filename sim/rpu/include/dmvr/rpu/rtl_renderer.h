@@ -30,6 +30,7 @@ struct RtlOptions {
   bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
   unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
   bool back_door = false;          // sdram: the volume into the SDRAMs' rows, not through wr_*
+  bool word_cache = false;         // sdram: each memory's word cache serves repeated reads
   std::uint64_t seed = 1;          // reordering and the RTL's random initial values
   // FST trace: of the cycles [trace_start, trace_end), or, with trace_pixel_x >= 0, of the
   // cycles from the caster's start of that pixel's ray to its pixel out (found by a first,
