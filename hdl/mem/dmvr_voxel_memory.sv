@@ -1,6 +1,7 @@
 // dmvr_voxel_memory: the RPU's memory port on SDRAM memories with cubic addressing, in the
-// organisation cubic8 (eight memories of 32-bit words) or dimm4 (four DIMMs of 64-bit words),
-// or on eight memories with the linear-addressing baseline (linear).
+// organisation cubic8 (eight memories of 32-bit words), dimm4 (four DIMMs of 64-bit words) or
+// cubic64 (64 memories of 32-bit words), or on eight memories with the linear-addressing
+// baseline (linear).
 //   Latency   : a sample whose words hit open rows leaves rsp CL + 8 cycles after its
 //               request moved; one sample per cycle while every memory hits
 //   Interfaces: req_* / rsp_* the memory port (mem_req, mem_rsp), wr_* the host's word writes,
@@ -15,7 +16,9 @@
 // word of base + d from memory m = (x&1) | (y&1)<<1 | (z&1)<<2 of base + d, for each d: exactly
 // one word per memory, at local coordinates (base + d) >> 1; in dimm4 (Organisation 1) the word
 // at x of DIMM (y&1) | (z&1)<<1 of base + (0, dy, dz), holding v(x) low and v(x + 1) high, at
-// local coordinates (x, (y + dy) >> 1, (z + dz) >> 1). Words lie in blocks of 8x8x8 (one row),
+// local coordinates (x, (y + dy) >> 1, (z + dz) >> 1); in cubic64 (Organisation 2) from the eight
+// memories m = (x&3) | (y&3)<<2 | (z&3)<<4 of base + d, at (base + d) >> 2, the other 56 idle.
+// Words lie in blocks of 8x8x8 (one row),
 // column lx&7 | (ly&7)<<3 | (lz&7)<<6, block (bx, by, bz) = local >> 3 mapped to bank and row by
 // cfg_bank_map_i (0 linear: i = bx + cfg_blocks_x·(by + cfg_blocks_y·bz), bank i mod 4, row
 // i div 4; 1 xy: bank (bx&1) | (by&1)<<1, row (bx>>1) + ⌈cfg_blocks_x/2⌉·((by>>1) +
@@ -25,13 +28,13 @@
 // words may share a memory, so the sample is issued in passes, one word per memory each, and
 // its response collected in as many (at best one sample per pass count of cycles). The host
 // writes the stored volume (one voxel more per axis, a copy of the last) word by word:
-// wr_data_i = memory [3], bank, row, column, word [32 or 64]; a write
+// wr_data_i = memory [6], bank, row, column, word [32 or 64]; a write
 // goes before a waiting read, the host writes only while no frame runs, and a write to a memory
 // the organisation lacks is dropped (an assertion in simulation). Per memory an address
 // FIFO (AddrDepth) before its dmvr_sdram_ctrl, whose response FIFO is the voxel FIFO
-// (VoxelDepth); a response leaves when all memories have the sample's word, the voxels
-// permuted into the order dx + 2·dy + 4·dz. A sample goes in only while every address FIFO,
-// less the word it passes on in that cycle, holds fewer than cfg_addr_limit_i words
+// (VoxelDepth); a response leaves when all its memories have the sample's word, the voxels
+// permuted into the order dx + 2·dy + 4·dz. A sample goes in only while every address FIFO it
+// reads from, less the word it passes on in that cycle, holds fewer than cfg_addr_limit_i words
 // (1..AddrDepth; 1 all but removes the FIFOs: the memories run nearly in step, one sample per
 // cycle while all hit). With cfg_cache_i set, each memory's word cache (CacheWords words, fully
 // associative, the oldest replaced, emptied by a host write) serves the reads it holds without
@@ -39,27 +42,32 @@
 `default_nettype none
 
 module dmvr_voxel_memory #(
-  parameter  int unsigned Organisation = 0,  // 0 cubic8, 1 dimm4, 3 linear (2, cubic64: not yet)
+  parameter  int unsigned Organisation = 0,  // 0 cubic8, 1 dimm4, 2 cubic64, 3 linear
   parameter  int unsigned DimBits    = dmvr_fixed_pkg::DIM_BITS,
   parameter  int unsigned TagBits    = 4,
-  parameter  int unsigned AddrDepth  = 8,
+  // Public: the harness checks its mirrors (sim::kAddressFifoDepth, sim::kCacheWords) at build.
+  parameter  int unsigned AddrDepth /*verilator public*/ = 8,
   parameter  int unsigned VoxelDepth = 8,
   parameter  int unsigned TagDepth   = 32,  // samples between request and response; more than
                                             // AddrDepth + VoxelDepth + 2 never stalls on it
-  parameter  int unsigned CacheWords = 4,   // per memory, 0 (none) or a power of two
+  parameter  int unsigned CacheWords /*verilator public*/ = 4,  // per memory, 0 or 2^k
   localparam int unsigned BankBits   = 2,
   localparam int unsigned RowBits    = 12,
   localparam int unsigned ColBits    = 9,
   localparam int unsigned Dimm       = (Organisation == 1) ? 1 : 0,  // voxel pairs in x
+  localparam int unsigned Cubic64    = (Organisation == 2) ? 1 : 0,
   localparam int unsigned Linear     = (Organisation == 3) ? 1 : 0,
+  localparam int unsigned PhaseBits  = 1 + Cubic64,  // log2 of the interleave per axis
   // The layout's extent per axis: blocks of a memory's grid (dimm4's x has twice as many), or
   // in linear the stored volume's words.
-  localparam int unsigned BlockBits  = (Linear != 0) ? DimBits + 1 : DimBits - 3 + Dimm,
-  localparam int unsigned Memories   = 8 >> Dimm,
+  localparam int unsigned BlockBits  = (Linear != 0) ? DimBits + 1
+                                                     : DimBits - 2 - PhaseBits + Dimm,
+  localparam int unsigned Memories   = (Cubic64 != 0) ? 64 : 8 >> Dimm,
   localparam int unsigned WordBits   = 32 << Dimm,
+  localparam int unsigned MemoryBits = 6,  // the memory field of a host write
   localparam int unsigned ReqWidth   = TagBits + 3 * DimBits + 4,
   localparam int unsigned RspWidth   = TagBits + 8 * 32,
-  localparam int unsigned WrWidth    = 3 + BankBits + RowBits + ColBits + WordBits,
+  localparam int unsigned WrWidth    = MemoryBits + BankBits + RowBits + ColBits + WordBits,
   localparam int unsigned TBits      = 4,
   localparam int unsigned LevelBits  = $clog2(AddrDepth + 1)
 ) (
@@ -117,25 +125,26 @@ module dmvr_voxel_memory #(
   output logic [1:0]                     organisation_o  // the Organisation parameter
 );
 
-  if (Organisation == 2 || Organisation > 3 || DimBits < 5 || DimBits > 12 || TagBits < 1 ||
+  if (Organisation > 3 || DimBits < 5 || DimBits > 12 || TagBits < 1 ||
       AddrDepth < 2 || VoxelDepth < 2 || CacheWords == 1 ||
       (CacheWords & (CacheWords - 1)) != 0) begin : g_bad_params
-    $error("dmvr_voxel_memory: needs Organisation 0, 1 or 3, DimBits 5..12, TagBits >= 1, ",
+    $error("dmvr_voxel_memory: needs Organisation 0..3, DimBits 5..12, TagBits >= 1, ",
            "FIFO depths >= 2, CacheWords 0 or a power of two >= 2");
   end
 
   localparam int unsigned CtrlReqBits = 1 + BankBits + RowBits + ColBits + 1 + WordBits;
   localparam int unsigned LocalBits   = DimBits;        // (base + 1) >> 1 < 2^DimBits
+  localparam int unsigned LaneIdxBits = $clog2(Memories * WordBits / 32);  // a 32-bit lane
   // The block index (linear: word index) modulo 2^IndexBits: exact, since the layout fits.
   localparam int unsigned IndexBits   = RowBits + BankBits + ((Linear != 0) ? ColBits + 3 : 0);
   localparam int unsigned BlockShift  = (Linear != 0) ? 0 : 3;  // local coordinate to block
-  localparam logic [1:0]  OrganisationId = (Linear != 0) ? 2'd3 : (Dimm != 0) ? 2'd1 : 2'd0;
+  localparam logic [1:0]  OrganisationId = 2'(Organisation);
 
   // ---- the request, behind a skid buffer ----
   logic                 head_valid, head_take;
   logic [ReqWidth-1:0]  head;
   logic [TagBits-1:0]   head_tag;
-  logic [2:0]           head_parity;  // memory of the base voxel
+  logic [3*PhaseBits-1:0] head_phase;  // per axis base & (interleave - 1), x lowest
   logic                 wr_head_valid, wr_take;
   logic [WrWidth-1:0]   wr_head;
 
@@ -150,26 +159,37 @@ module dmvr_voxel_memory #(
     .out_valid_o(wr_head_valid), .out_ready_i(wr_take), .out_data_o(wr_head)
   );
 
-  assign head_tag    = head[0 +: TagBits];
-  // dimm4 has no parity in x: its word at x holds both x neighbours.
-  assign head_parity = {head[TagBits + 2 * DimBits], head[TagBits + DimBits],
-                        head[TagBits] && Dimm == 0};
+  assign head_tag = head[0 +: TagBits];
+  // dimm4 has no phase in x: its word at x holds both x neighbours.
+  always_comb begin
+    for (int a = 0; a < 3; a++) begin
+      head_phase[a * PhaseBits +: PhaseBits] = head[TagBits + a * DimBits +: PhaseBits];
+    end
+    if (Dimm != 0) head_phase[0] = 1'b0;  // PhaseBits is 1
+  end
 
   // ---- per memory: its word's address, the address FIFO, the controller ----
+  // Per memory its word {column, row, bank} in this pass, and whether it has one.
+  localparam int unsigned LocBits  = ColBits + RowBits + BankBits;
+  localparam int unsigned LaneBits = (Linear != 0) ? 24 : 3 * PhaseBits;  // kept with the tag
+  logic [Memories*LocBits-1:0] pass_word;
+  logic [Memories-1:0]         pass_has_word;
+  logic [LaneBits-1:0]         head_lanes;  // linear: each neighbour's memory; else the phase
   logic [Memories-1:0] addr_ready, addr_room, order_ready, voxel_valid, voxel_take;
   logic [Memories*WordBits-1:0] voxel_word;  // bits 32·s: the voxel whose lane is s
   logic                 tag_ready, all_addr_ready;
-  logic [2:0]           wr_memory;
+  logic [MemoryBits-1:0] wr_memory;
   logic                 wr_exists;  // the organisation has memory wr_memory
   logic [Memories-1:0]  ctrl_up;
   logic                 tag_valid, tag_push, rsp_take, out_ready;
   logic                 issue;      // a pass of the head sample goes to the address FIFOs
   logic [1:0]           issue_pass, issue_last;  // linear: the pass, the sample's last one
 
-  assign wr_memory      = wr_head[2:0];
-  assign all_addr_ready = &(addr_room & order_ready);
-  // A write goes first; a read needs room in all address FIFOs and, first pass, the tag FIFO.
-  assign wr_exists = (wr_memory >> $clog2(Memories)) == 3'd0;
+  assign wr_memory      = wr_head[MemoryBits-1:0];
+  assign all_addr_ready = &((addr_room & order_ready) | ~pass_has_word);
+  // A write goes first; a read needs room in its memories' address FIFOs and, first pass, the
+  // tag FIFO.
+  assign wr_exists = (wr_memory >> $clog2(Memories)) == '0;
   assign wr_take   = wr_head_valid &&
                      (!wr_exists || addr_ready[wr_memory[$clog2(Memories)-1:0]]);
   assign issue     = head_valid && !wr_head_valid && all_addr_ready &&
@@ -178,11 +198,13 @@ module dmvr_voxel_memory #(
   assign head_take = issue && issue_pass == issue_last;
 
   // ---- the word's address ----
-  // Memory m holds the neighbour base + d with d_a = m_a ^ base_a[0], at local coordinate
-  // (base_a + d_a) >> 1 = L_a + c_a, where L_a = base_a >> 1 and c_a = base_a[0] & ~m_a. Its
-  // block is B_a + k_a, B_a = L_a >> 3 and k_a = c_a when L_a ends in 7 (the carry crosses a
-  // block). The block index is linear in the block coordinates, so its products are taken once,
-  // at B, for all eight memories; a memory's k adds the steps.
+  // With an interleave of n = 2^PhaseBits per axis (2; cubic64 4; dimm4's x 1), memory m at
+  // position m_a holds a neighbour base + d iff d_a = (m_a - q_a) mod n is 0 or 1 on every axis
+  // (q_a = base_a mod n), at local coordinate (base_a + d_a) / n = L_a + c_a, where L_a = base_a
+  // / n and c_a = m_a < q_a (the neighbour wraps to the next local word). Its block is B_a +
+  // k_a, B_a = L_a >> 3 and k_a = c_a when L_a ends in 7 (the carry crosses a block). The block
+  // index is linear in the block coordinates, so its products are taken once, at B, for all the
+  // memories; a memory's k adds the steps.
   //   linear map: i = bx + X·by + XY·bz (X, Y = cfg_blocks_x/y, XY = X·Y);
   //   xy map: i = (bx >> 1) + hx·(by >> 1) + hxy·bz (hx = (X + 1) >> 1, hy alike, hxy = hx·hy).
   logic [8:0]             head_low;    // L & 7 per axis, x lowest
@@ -195,9 +217,8 @@ module dmvr_voxel_memory #(
   always_comb begin
     logic [LocalBits-1:0] l;
     for (int a = 0; a < 3; a++) begin
-      l = (Linear != 0 || (a == 0 && Dimm != 0))
-            ? head[TagBits + a * DimBits +: DimBits]
-            : LocalBits'(head[TagBits + a * DimBits + 1 +: DimBits - 1]);
+      l = head[TagBits + a * DimBits +: DimBits] >>
+          ((Linear != 0 || (a == 0 && Dimm != 0)) ? 0 : PhaseBits);
       head_low[a * 3 +: 3] = l[2:0];
       // Linear: the coordinates themselves, so that the terms below sum to the word index.
       head_block[a * BlockBits +: BlockBits] = BlockBits'({1'b0, l} >> BlockShift);
@@ -220,17 +241,16 @@ module dmvr_voxel_memory #(
     term_z = step_z * IndexBits'(head_block[2 * BlockBits +: BlockBits]);
   end
 
-  // Memory m's word {column, row, bank}, LSB first, from the shared terms above (sy, sz the
-  // steps, tx, ty, tz the terms).
+  // A memory's word {column, row, bank}, LSB first, from its carries c and the shared terms
+  // above (sy, sz the steps, tx, ty, tz the terms).
   function automatic logic [ColBits+RowBits+BankBits-1:0] locate(
-      input logic [2:0] m, input logic [2:0] parity, input logic xy,
+      input logic [2:0] carry, input logic xy,
       input logic [8:0] low, input logic [3*BlockBits-1:0] block,
       input logic [2:0] edge_of, input logic [IndexBits-1:0] sy, sz, tx, ty, tz);
-    logic [2:0]           carry, crossed, column_x, column_y, column_z;
+    logic [2:0]           crossed, column_x, column_y, column_z;
     logic [1:0]           odd;
     logic                 add_x;
     logic [IndexBits-1:0] index;
-    carry    = parity & ~m;
     crossed  = carry & edge_of;
     column_x = low[0 +: 3] + 3'(carry[0]);  // the low bits of L + c
     column_y = low[3 +: 3] + 3'(carry[1]);
@@ -245,6 +265,22 @@ module dmvr_voxel_memory #(
     end else begin
       locate = {column_z, column_y, column_x, RowBits'(index), block[BlockBits] ^ crossed[1],
                 block[0] ^ crossed[0]};
+    end
+  endfunction
+
+  // Per axis of memory position p and base phase q, x lowest: whether the memory holds a
+  // neighbour, (p - q) mod n being 0 or 1, and whether that neighbour wraps to the next local
+  // word, p < q.
+  function automatic logic [2:0] holds_of(input logic [3*PhaseBits-1:0] p, q);
+    logic [PhaseBits-1:0] d;
+    for (int a = 0; a < 3; a++) begin
+      d           = p[a * PhaseBits +: PhaseBits] - q[a * PhaseBits +: PhaseBits];
+      holds_of[a] = PhaseBits == 1 || !d[PhaseBits-1];
+    end
+  endfunction
+  function automatic logic [2:0] carry_of(input logic [3*PhaseBits-1:0] p, q);
+    for (int a = 0; a < 3; a++) begin
+      carry_of[a] = p[a * PhaseBits +: PhaseBits] < q[a * PhaseBits +: PhaseBits];
     end
   endfunction
 
@@ -266,13 +302,6 @@ module dmvr_voxel_memory #(
       if (rank[2 * d +: 2] > last_of) last_of = rank[2 * d +: 2];
     end
   endfunction
-
-  // Per memory its word {column, row, bank} in this pass, and whether it has one.
-  localparam int unsigned LocBits  = ColBits + RowBits + BankBits;
-  localparam int unsigned LaneBits = (Linear != 0) ? 24 : 3;  // kept with the tag
-  logic [Memories*LocBits-1:0] pass_word;
-  logic [Memories-1:0]         pass_has_word;
-  logic [LaneBits-1:0]         head_lanes;  // linear: each neighbour's memory; else the parity
 
   if (Linear != 0) begin : g_linear
     // Neighbour d's word index i + dx + dy·X + dz·XY, i the terms' sum; memory m takes in pass
@@ -319,22 +348,23 @@ module dmvr_voxel_memory #(
     end
 
     logic unused_linear;
-    assign unused_linear = ^{head_low, head_edge, head_parity, half_x, half_y};
+    assign unused_linear = ^{head_low, head_edge, head_phase, half_x, half_y};
   end else begin : g_cubic
     for (genvar m = 0; m < Memories; m++) begin : g_word
-      localparam logic [2:0] Lanes = m << Dimm;  // the (dz, dy, dx) pattern locate() takes
+      // The memory's position per axis, x lowest (dimm4's x: 0, both x in one word).
+      localparam logic [3*PhaseBits-1:0] Position = (m << Dimm);
+      assign pass_has_word[m] = &holds_of(Position, head_phase);
       assign pass_word[m * LocBits +: LocBits] =
-          locate(Lanes, head_parity, bank_map, head_low, head_block, head_edge, step_y, step_z,
-                 term_x, term_y, term_z);
+          locate(carry_of(Position, head_phase), bank_map, head_low, head_block, head_edge,
+                 step_y, step_z, term_x, term_y, term_z);
     end
-    assign pass_has_word = '1;
-    assign issue_pass    = 2'd0;
-    assign issue_last    = 2'd0;
-    assign head_lanes    = head_parity;
+    assign issue_pass = 2'd0;
+    assign issue_last = 2'd0;
+    assign head_lanes = head_phase;
   end
 
   for (genvar m = 0; m < Memories; m++) begin : g_memory
-    localparam logic [2:0] Index = m;
+    localparam logic [MemoryBits-1:0] Index = m;
     logic [LocBits-1:0]   word;
     logic [CtrlReqBits-1:0] read_req, write_req, fifo_in;
     logic                 push, fifo_valid, ctrl_ready;
@@ -351,9 +381,10 @@ module dmvr_voxel_memory #(
 
     // Controller request LSB first: write, bank, row, column, tag (unused), wdata.
     assign read_req  = {{WordBits{1'b0}}, 1'b0, word, 1'b0};
-    assign write_req = {wr_head[3 + BankBits + RowBits + ColBits +: WordBits], 1'b0,
-                        wr_head[3 + BankBits + RowBits +: ColBits],
-                        wr_head[3 + BankBits +: RowBits], wr_head[3 +: BankBits], 1'b1};
+    assign write_req = {wr_head[MemoryBits + BankBits + RowBits + ColBits +: WordBits], 1'b0,
+                        wr_head[MemoryBits + BankBits + RowBits +: ColBits],
+                        wr_head[MemoryBits + BankBits +: RowBits],
+                        wr_head[MemoryBits +: BankBits], 1'b1};
     assign push      = (wr_take && wr_memory == Index) || (lookup && !hit);
     assign fifo_in   = wr_take ? write_req : read_req;
 
@@ -467,11 +498,13 @@ module dmvr_voxel_memory #(
   end
 
   // ---- responses: the tag and lanes in request order, the eight voxels permuted ----
-  // Each pass takes one word from every memory it needs (cubic8 and dimm4: one pass, all).
+  // Each pass takes one word from every memory it needs (cubic8 and dimm4: one pass, all;
+  // cubic64: one pass, eight).
   logic [TagBits+LaneBits-1:0] tag_out;
   logic [$clog2(TagDepth + 1)-1:0] unused_tag_level;
   logic [RspWidth-1:0]    response;
-  logic [23:0]            out_lane;   // per d, the 32-bit lane of voxel_word holding it
+  logic [8*LaneIdxBits-1:0] out_lane; // per d, the 32-bit lane of voxel_word holding it
+  logic [8*32-1:0]        lane_voxel; // per d, that lane's voxel
   logic [15:0]            out_rank;   // per d, the pass that brings it
   logic [1:0]             collect_pass, out_last;
   logic [Memories-1:0]    need;       // the memories this pass takes a word from
@@ -500,19 +533,45 @@ module dmvr_voxel_memory #(
       else if (pass_take) collect_pass <= out_final ? 2'd0 : collect_pass + 2'd1;
       for (int d = 0; d < 8; d++) begin
         if (pass_take && out_rank[2 * d +: 2] == collect_pass) begin
-          collected[32 * d +: 32] <= voxel_word[32 * out_lane[3 * d +: 3] +: 32];
+          collected[32 * d +: 32] <= lane_voxel[32 * d +: 32];
         end
       end
     end
   end else begin : g_permute
+    // Neighbour d is at position (q_a + d_a) mod n per axis: in cubic8 and cubic64 the memory,
+    // in dimm4 (x: d_x) the lane.
     always_comb begin
-      for (int d = 0; d < 8; d++) out_lane[3 * d +: 3] = 3'(d) ^ tag_out[TagBits +: 3];
+      logic [PhaseBits-1:0] q, step;
+      for (int d = 0; d < 8; d++) begin
+        for (int a = 0; a < 3; a++) begin
+          q       = tag_out[TagBits + a * PhaseBits +: PhaseBits];
+          step    = '0;
+          step[0] = ((d >> a) & 1) != 0;
+          out_lane[d * LaneIdxBits + a * PhaseBits +: PhaseBits] = q + step;
+        end
+      end
+    end
+    // The memories that hold a word of the sample: every one but in cubic64.
+    for (genvar m = 0; m < Memories; m++) begin : g_need
+      localparam logic [3*PhaseBits-1:0] Position = (m << Dimm);
+      assign need[m] = &holds_of(Position, tag_out[TagBits +: 3 * PhaseBits]);
     end
     assign out_rank     = '0;
     assign out_last     = 2'd0;
-    assign need         = '1;
     assign collect_pass = 2'd0;
     assign collected    = '0;
+  end
+
+  // An AND-OR tree of constant slices (a variable part-select is a shifter in Yosys 0.23).
+  always_comb begin
+    lane_voxel = '0;
+    for (int d = 0; d < 8; d++) begin
+      for (int l = 0; l < Memories * WordBits / 32; l++) begin
+        if (out_lane[d * LaneIdxBits +: LaneIdxBits] == LaneIdxBits'(l)) begin
+          lane_voxel[32 * d +: 32] = lane_voxel[32 * d +: 32] | voxel_word[32 * l +: 32];
+        end
+      end
+    end
   end
 
   assign pass_ready = tag_valid && &(voxel_valid | ~need);
@@ -526,7 +585,7 @@ module dmvr_voxel_memory #(
     response[0 +: TagBits] = tag_out[0 +: TagBits];
     for (int d = 0; d < 8; d++) begin
       response[TagBits + d * 32 +: 32] =
-          out_rank[2 * d +: 2] == collect_pass ? voxel_word[32 * out_lane[3 * d +: 3] +: 32]
+          out_rank[2 * d +: 2] == collect_pass ? lane_voxel[32 * d +: 32]
                                                : collected[32 * d +: 32];
     end
   end
@@ -546,7 +605,7 @@ module dmvr_voxel_memory #(
   WrHold: assert property (@(posedge clk_i) disable iff (rst_i)
             wr_valid_i && !wr_ready_o |=> wr_valid_i && $stable(wr_data_i));
   WrMemory: assert property (@(posedge clk_i) disable iff (rst_i)
-              wr_valid_i |-> (wr_data_i[2:0] >> $clog2(Memories)) == 3'd0);
+              wr_valid_i |-> (wr_data_i[MemoryBits-1:0] >> $clog2(Memories)) == '0);
   AddrLimit: assert property (@(posedge clk_i) disable iff (rst_i)
                cfg_addr_limit_i != '0 && cfg_addr_limit_i <= LevelBits'(AddrDepth));
   // A memory's word never arrives before its sample's tag (same reads, in order).

@@ -168,7 +168,8 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
   args.organisation_option =
       cmd->add_option("--organisation", args.organisation,
                       "rtl --memory sdram: cubic8 (default; eight memories of 32 bits), dimm4 "
-                      "(four of 64 bits) or linear (the baseline: eight, words in x order)")
+                      "(four of 64 bits), cubic64 (64 of 32 bits, a 4x4x4 interleave) or "
+                      "linear (the baseline: eight, words in x order)")
           ->check(CLI::IsMember(organisations));
   args.bank_map_option =
       cmd->add_option("--bank-map", args.bank_map,

@@ -84,58 +84,68 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
   }
 }
 
-// The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs, the volume downloaded through
-// its write port) changes time, never results: every example scene equal to the fixed model in
-// both configurations and every organisation in RTL (each once with CAS latency 2, the linear
-// bank map and full address FIFOs, once with 3, the xy map, but for the linear baseline, which
-// has none, FIFOs of one word and the word caches), with every SDRAM rule checked on the way.
-TEST(RtlRender, SdramMemoryChangesTimeNeverResults) {
+// The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs) changes time, never results:
+// every example scene equal to the fixed model in both configurations and every organisation in
+// RTL (each once with CAS latency 2, the linear bank map, full address FIFOs and the volume
+// downloaded through the write port, once with 3, the xy map, but for the linear baseline,
+// which has none, FIFOs of one word, the word caches and the volume loaded by the back door),
+// with every SDRAM rule checked on the way.
+// One test per organisation, so that ctest runs them side by side (cubic64 takes longest).
+class RtlSdram : public testing::TestWithParam<dmvr::MemoryOrganisation> {};
+
+TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
+  const dmvr::MemoryOrganisation organisation = GetParam();
   for (const std::string& config : dmvr::rpu::rtl_configs()) {
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
     const bool first_config = config == dmvr::rpu::rtl_configs().front();
     for (const fs::path& scene_file : example_scenes()) {
       const auto [scene, volume, fixed] = reference(scene_file, formats);
-      for (const auto organisation : dmvr::rpu::rtl_organisations()) {
-        const bool second = first_config == (organisation != dmvr::MemoryOrganisation::Cubic8);
-        SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
-                     dmvr::to_string(organisation));
-        dmvr::rpu::RtlOptions options;
-        options.config = config;
-        options.sdram = true;
-        options.organisation = organisation;
-        options.cas_latency = second ? 3 : 2;
-        options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
-        options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
-        options.word_cache = second;
-        const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
-        ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
-        const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-        std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
-        for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-          served += m.row_hits + m.cache_hits;
-          reads += m.cache_hits;
-          for (const std::uint64_t a : m.bank_accesses) reads += a;
-        }
-        std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
-                    "%.3f from a cache or an open row\n",
-                    scene_file.stem().c_str(), config.c_str(),
-                    dmvr::to_string(organisation).c_str(),
-                    static_cast<unsigned long long>(hw.cycles),
-                    static_cast<unsigned long long>(rtl.stats.samples),
-                    double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
-        EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
-        EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
-        EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
-        EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
-        EXPECT_GT(hw.memory->load_cycles, 0u);
-        EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
-        EXPECT_EQ(hw.memory->memories.size(),
-                  organisation == dmvr::MemoryOrganisation::Dimm4 ? 4u : 8u);
-        EXPECT_GT(reads, 0u);
+      const bool second = first_config == (organisation != dmvr::MemoryOrganisation::Cubic8);
+      SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
+                   dmvr::to_string(organisation));
+      dmvr::rpu::RtlOptions options;
+      options.config = config;
+      options.sdram = true;
+      options.organisation = organisation;
+      options.cas_latency = second ? 3 : 2;
+      options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
+      options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
+      options.word_cache = second;
+      options.back_door = second;
+      const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+      ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
+      const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+      std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
+      for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
+        served += m.row_hits + m.cache_hits;
+        reads += m.cache_hits;
+        for (const std::uint64_t a : m.bank_accesses) reads += a;
       }
+      std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
+                  "%.3f from a cache or an open row\n",
+                  scene_file.stem().c_str(), config.c_str(),
+                  dmvr::to_string(organisation).c_str(),
+                  static_cast<unsigned long long>(hw.cycles),
+                  static_cast<unsigned long long>(rtl.stats.samples),
+                  double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
+      EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+      EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+      EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+      EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+      EXPECT_EQ(hw.memory->load_cycles > 0, !second);
+      EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
+      using Organisation = dmvr::MemoryOrganisation;
+      EXPECT_EQ(hw.memory->memories.size(), organisation == Organisation::Dimm4     ? 4u
+                                            : organisation == Organisation::Cubic64 ? 64u
+                                                                                    : 8u);
+      EXPECT_GT(reads, 0u);
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Organisations, RtlSdram,
+                         testing::ValuesIn(dmvr::rpu::rtl_organisations()),
+                         [](const auto& info) { return dmvr::to_string(info.param); });
 
 // A small copy of the perspective neghip scene (its volume path made absolute).
 class RtlCli : public dmvr::test::TempDirTest {
@@ -310,7 +320,7 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
        {"render " + scene + " --model rtl --memory sdram --cas-latency 4 -o " + out,
         "render " + scene + " --model rtl --memory dram -o " + out,
         "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out,
-        "render " + scene + " --model rtl --memory sdram --organisation cubic64 -o " + out,
+        "render " + scene + " --model rtl --memory sdram --organisation cubic16 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 0 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out}) {
     SCOPED_TRACE(args);

@@ -23,9 +23,9 @@ dmvr_add_unit_test(dmvr_sdram_ctrl LIBRARIES dmvr_rtl_mem dmvr_mem_sim
 target_include_directories(test_dmvr_sdram_ctrl PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_sdram_ctrl TOP dmvr_sdram_ctrl PARAMS DataBits=32 SOURCES ${sdram_ctrl_src})
 
-# dmvr_voxel_memory: cubic8 (eight controllers), dimm4 (four, 64 bits) and the linear baseline
-# (eight), verilated in sim/mem for the dmvr program too; their Yosys xc7 netlists; synthesis of
-# each for xc7 and xcv.
+# dmvr_voxel_memory: cubic8 (eight controllers), dimm4 (four, 64 bits), cubic64 (64) and the
+# linear baseline (eight), verilated in sim/mem for the dmvr program too; the Yosys xc7 netlists
+# and the synthesis for xc7 and xcv of all but cubic64.
 set(voxel_memory_defs)
 set(voxel_memory_libs dmvr_rtl_voxel_memory)
 if(DMVR_NETLIST_TESTS)
@@ -48,3 +48,10 @@ dmvr_add_synth(dmvr_voxel_memory_dimm4 TOP dmvr_voxel_memory PARAMS Organisation
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 dmvr_add_synth(dmvr_voxel_memory_linear TOP dmvr_voxel_memory PARAMS Organisation=3 DimBits=12
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+# cubic64 has eight times cubic8's logic: its synthesis takes 8 minutes and 1.9 GB per family, so
+# it runs only when asked for (docs/memory.md has its figures), and its netlist not at all.
+option(DMVR_SYNTH_CUBIC64 "also synthesise dmvr_voxel_memory in cubic64 (ctest -L synth)" OFF)
+if(DMVR_SYNTH_CUBIC64)
+  dmvr_add_synth(dmvr_voxel_memory_cubic64 TOP dmvr_voxel_memory PARAMS Organisation=2
+    DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+endif()

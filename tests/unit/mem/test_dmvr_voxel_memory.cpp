@@ -1,5 +1,6 @@
-// Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl, or on
-// four of 64 bits in dimm4, or the linear baseline's words on eight) on simulated SDRAMs,
+// Unit test: hdl/mem/dmvr_voxel_memory.sv (cubic addressing on eight dmvr_sdram_ctrl, on four
+// of 64 bits in dimm4 or on 64 in cubic64, or the linear baseline's words on eight) on simulated
+// SDRAMs,
 // through dmvr::sim::SdramVoxelMemory. The volume goes in through the host write port and every
 // word reads back from the SDRAMs' rows where dmvr::VoxelLayout puts it; then random samples
 // (scattered, and walking like rays, for row hits) with random request idles and response
@@ -7,7 +8,8 @@
 // tags, in CAS latency 2 and 3, both bank maps, address FIFO limits of 1, 3 and 8 words and
 // with and without the word caches (their hits exactly a reference cache's), at volume sizes
 // odd and even (the linear baseline's samples in one to four passes), in every organisation,
-// and on their Yosys xc7 netlists.
+// and on the Yosys xc7 netlists of cubic8, dimm4 and linear (cubic64's, eight times their logic,
+// would double the suite's build).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,10 +20,10 @@
 #include <numeric>
 #include <tuple>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "Vdmvr_voxel_memory.h"
+#include "Vdmvr_voxel_memory_cubic64.h"
 #include "Vdmvr_voxel_memory_dimm4.h"
 #include "Vdmvr_voxel_memory_linear.h"
 #ifdef DMVR_NETLIST
@@ -41,6 +43,7 @@ namespace {
 using dmvr::BankMap;
 using dmvr::MemoryOrganisation;
 using dmvr::Vec3i;
+using dmvr::sim::kMaxMemories;
 using dmvr::sim::SdramMemoryConfig;
 using dmvr::sim::SdramVoxelMemory;
 
@@ -116,8 +119,8 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
   bool have = false;
   unsigned sent = 0, tag = 0;
   std::uint64_t sample_words = 0;  // the words the samples read, from the layout
-  std::array<WordCacheModel, SdramVoxelMemory<V>::kMaxMemories> caches;
-  std::array<std::uint64_t, SdramVoxelMemory<V>::kMaxMemories> cache_hits{};
+  std::array<WordCacheModel, kMaxMemories> caches;
+  std::array<std::uint64_t, kMaxMemories> cache_hits{};
   dmvr::sim::Watchdog watchdog(name, 5000);
   watchdog.cycle(memory.cycle(), true);  // from the end of the download
   while (sent < samples || !expected.empty()) {
@@ -185,19 +188,26 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
 
 struct Point {
   const char* name;
+  MemoryOrganisation organisation;
   Result (*run)(const std::string&, const Case&, const dmvr::sim::TrafficProfile&,
                 dmvr::sim::Rng&);
 };
 void PrintTo(const Point& p, std::ostream* os) { *os << p.name; }
 
+template <class V, MemoryOrganisation organisation>
+constexpr Point point(const char* name) {
+  return {name, organisation, &run<V, organisation>};
+}
+
 const std::vector<Point> kPoints = {
-    {"rtl", &run<Vdmvr_voxel_memory, MemoryOrganisation::Cubic8>},
-    {"rtl_dimm4", &run<Vdmvr_voxel_memory_dimm4, MemoryOrganisation::Dimm4>},
-    {"rtl_linear", &run<Vdmvr_voxel_memory_linear, MemoryOrganisation::Linear>},
+    point<Vdmvr_voxel_memory, MemoryOrganisation::Cubic8>("rtl"),
+    point<Vdmvr_voxel_memory_dimm4, MemoryOrganisation::Dimm4>("rtl_dimm4"),
+    point<Vdmvr_voxel_memory_cubic64, MemoryOrganisation::Cubic64>("rtl_cubic64"),
+    point<Vdmvr_voxel_memory_linear, MemoryOrganisation::Linear>("rtl_linear"),
 #ifdef DMVR_NETLIST
-    {"netlist", &run<Vdmvr_voxel_memory_netlist, MemoryOrganisation::Cubic8>},
-    {"netlist_dimm4", &run<Vdmvr_voxel_memory_dimm4_netlist, MemoryOrganisation::Dimm4>},
-    {"netlist_linear", &run<Vdmvr_voxel_memory_linear_netlist, MemoryOrganisation::Linear>},
+    point<Vdmvr_voxel_memory_netlist, MemoryOrganisation::Cubic8>("netlist"),
+    point<Vdmvr_voxel_memory_dimm4_netlist, MemoryOrganisation::Dimm4>("netlist_dimm4"),
+    point<Vdmvr_voxel_memory_linear_netlist, MemoryOrganisation::Linear>("netlist_linear"),
 #endif
 };
 
@@ -211,10 +221,13 @@ const std::vector<Case> kCases = {
 // each, so four passes (the cases above take one, three, two and two).
 const Case kLines16 = {"lines16_cl2_linear_walk_fifo2_cache", {15, 6, 4}, 2, BankMap::Linear,
                        true, 2, true};
-std::vector<Point> linear_points() {
+// Over 32 voxels in y and z: cubic64's samples cross blocks (of 32 voxels) on every axis, which
+// the cases above do only in x.
+const Case kTall = {"tall_cl2_xy_walk_cache", {9, 34, 35}, 2, BankMap::Xy, true, 8, true};
+std::vector<Point> points_of(MemoryOrganisation organisation) {
   std::vector<Point> points;
   std::copy_if(kPoints.begin(), kPoints.end(), std::back_inserter(points),
-               [](const Point& p) { return std::string_view(p.name).ends_with("linear"); });
+               [&](const Point& p) { return p.organisation == organisation; });
   return points;
 }
 
@@ -229,7 +242,8 @@ TEST_P(VoxelMemory, SamplesReadTheirEightNeighbours) {
 }
 
 // The organisation asked for must be the model's: dimm4's four memories are not cubic8's eight,
-// and the linear baseline's eight are not cubic8's. The linear baseline has no bank map.
+// cubic64's 64 are not, and the linear baseline's eight are not cubic8's. The linear baseline
+// has no bank map.
 template <class V>
 void construct(const SdramMemoryConfig& config) {
   std::vector<std::uint32_t> words(8, 0);
@@ -241,8 +255,12 @@ TEST(VoxelMemoryConfig, OrganisationOtherThanTheModelsIsAnError) {
   SdramMemoryConfig config;
   config.organisation = MemoryOrganisation::Cubic8;
   EXPECT_THROW(construct<Vdmvr_voxel_memory_dimm4>(config), dmvr::Error);
+  EXPECT_THROW(construct<Vdmvr_voxel_memory_cubic64>(config), dmvr::Error);
   config.organisation = MemoryOrganisation::Dimm4;
   EXPECT_THROW(construct<Vdmvr_voxel_memory>(config), dmvr::Error);
+  config.organisation = MemoryOrganisation::Cubic64;
+  EXPECT_THROW(construct<Vdmvr_voxel_memory>(config), dmvr::Error);
+  EXPECT_NO_THROW(construct<Vdmvr_voxel_memory_cubic64>(config));
   config.organisation = MemoryOrganisation::Linear;
   EXPECT_THROW(construct<Vdmvr_voxel_memory>(config), dmvr::Error);
   config.bank_map = BankMap::Xy;
@@ -260,8 +278,12 @@ INSTANTIATE_TEST_SUITE_P(Mem, VoxelMemory,
                                           testing::ValuesIn(kTraffic)),
                          dmvr::unit::ParamName());
 INSTANTIATE_TEST_SUITE_P(MemLinear, VoxelMemory,
-                         testing::Combine(testing::ValuesIn(linear_points()),
+                         testing::Combine(testing::ValuesIn(points_of(MemoryOrganisation::Linear)),
                                           testing::Values(kLines16), testing::ValuesIn(kTraffic)),
+                         dmvr::unit::ParamName());
+INSTANTIATE_TEST_SUITE_P(MemCubic64, VoxelMemory,
+                         testing::Combine(testing::ValuesIn(points_of(MemoryOrganisation::Cubic64)),
+                                          testing::Values(kTall), testing::ValuesIn(kTraffic)),
                          dmvr::unit::ParamName());
 
 }  // namespace

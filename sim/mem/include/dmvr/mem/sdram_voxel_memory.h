@@ -1,6 +1,6 @@
 // dmvr::sim::SdramVoxelMemory<V>: the RPU's memory port answered by the verilated
 // dmvr_voxel_memory (hdl/mem; model V is verilated in the config's organisation, cubic8,
-// dimm4 or linear) on its simulated SDRAMs (dmvr/mem/sdram.h), with the same calls as
+// dimm4, cubic64 or linear) on its simulated SDRAMs (dmvr/mem/sdram.h), with the same calls as
 // dmvr::sim::IdealMemory, so the RPU's harness drives either alike:
 //   req_ready(), rsp_valid(), rsp_tag(), rsp_words() (state only) and, at each edge,
 //   step(req_fire, tag, base, rsp_fire).
@@ -27,8 +27,11 @@
 
 namespace dmvr::sim {
 
-constexpr unsigned kAddressFifoDepth = 8;  // dmvr_voxel_memory's AddrDepth (its default)
-constexpr unsigned kCacheWords = 4;        // and its CacheWords, per memory
+// dmvr_voxel_memory's AddrDepth and CacheWords (per memory), their defaults; rtl_renderer.cpp
+// checks both against the verilated models.
+constexpr unsigned kAddressFifoDepth = 8;
+constexpr unsigned kCacheWords = 4;
+constexpr unsigned kMaxMemories = 64;      // cubic64's
 
 struct SdramMemoryConfig {
   MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // the model's (checked)
@@ -41,12 +44,12 @@ struct SdramMemoryConfig {
   bool back_door = false;
 };
 
-// Per memory (the first memories() of 8): the controller's counters, the word cache's hits, and
-// per bank the SDRAM's ACTIVEs and column accesses.
+// Per memory (the first memories() of kMaxMemories): the controller's counters, the word
+// cache's hits, and per bank the SDRAM's ACTIVEs and column accesses.
 struct SdramMemoryCounters {
-  std::array<std::uint64_t, 8> row_hits{}, row_misses{}, refreshes{}, stall_cycles{},
+  std::array<std::uint64_t, kMaxMemories> row_hits{}, row_misses{}, refreshes{}, stall_cycles{},
       refresh_cycles{}, cache_hits{};
-  std::array<std::vector<std::uint64_t>, 8> bank_activates, bank_accesses;
+  std::array<std::vector<std::uint64_t>, kMaxMemories> bank_activates, bank_accesses;
   std::uint64_t load_cycles = 0;   // from the first write to the last in its SDRAM
 };
 
@@ -87,7 +90,8 @@ template <class V>
 class SdramVoxelMemory {
  public:
   using Words = IdealMemory::Words;
-  static constexpr unsigned kMaxMemories = 8, kRowBits = 12, kBankBits = 2, kColBits = 9;
+  // The host write's fields (wr_data_i).
+  static constexpr unsigned kMemoryBits = 6, kRowBits = 12, kBankBits = 2, kColBits = 9;
 
   // `voxels` must outlive the memory; tag_bits and dim_bits are the RPU's.
   SdramVoxelMemory(const std::string& name, std::uint64_t seed, const VoxelMemory& voxels,
@@ -152,8 +156,8 @@ class SdramVoxelMemory {
       }
       unsigned pos = 0;
       for (const auto& [value, bits] : std::array<std::pair<std::uint64_t, unsigned>, 5>{
-               {{w.memory, 3}, {w.bank, kBankBits}, {w.row, kRowBits}, {w.column, kColBits},
-                {word, word_bits_}}}) {
+               {{w.memory, kMemoryBits}, {w.bank, kBankBits}, {w.row, kRowBits},
+                {w.column, kColBits}, {word, word_bits_}}}) {
         set_port_bits(d.wr_data_i, pos, bits, value);
         pos += bits;
       }
