@@ -35,6 +35,7 @@ package dmvr_rpu_pkg;
   localparam int unsigned REG_INTERVAL_RGBA /*verilator public*/ = 59; // [8]
   localparam int unsigned REG_TABLE_DATA /*verilator public*/ = 67;   // the entry to write
   localparam int unsigned REG_TABLE_WRITE /*verilator public*/ = 68;  // w: index | table << 24
+  localparam int unsigned REG_RAY_SLOTS /*verilator public*/ = 69;    // 1..RAY_SLOTS_MAX
   // Read-only counters of the last (or running) frame, cleared by a start.
   localparam int unsigned REG_CYCLES /*verilator public*/ = 80;
   localparam int unsigned REG_SAMPLES /*verilator public*/ = 81;
@@ -47,6 +48,9 @@ package dmvr_rpu_pkg;
   localparam int unsigned REG_ISSUED /*verilator public*/ = 94;
   localparam int unsigned REG_IDLES /*verilator public*/ = 95;     // [STREAMS]: no beat offered
   localparam int unsigned NUM_REGS /*verilator public*/ = 103;
+
+  // dmvr_rpu's RaySlots by default: the most rays in flight (a power of 2).
+  localparam int unsigned RAY_SLOTS_MAX /*verilator public*/ = 32;
 
   // REG_MODE bits.
   localparam int unsigned MODE_MIP /*verilator public*/ = 0;

@@ -28,10 +28,11 @@
 //   to 0 at j = 2^D - 1 (TF[j] alone). TF[j] and TF[j+1] have different parity, so the table is
 //   two RAMs, even and odd entries, one synchronous read port each: j even reads E[j/2],
 //   O[j/2]; j odd reads O[j>>1], E[(j>>1)+1].
-// Interval mode: d_prev is the density of the previous beat taken (a register written by every
-//   beat); a ray's first beat uses d_prev = d. Segment [lo, hi] = [min, max](d_prev, d); hit_i =
-//   i < interval_count_i && lo <= HI_i && hi >= LO_i, all eight in parallel; the first hit's
-//   INTERVAL_RGBA, else 0.
+// Interval mode: d_prev is the density of the previous beat taken of the same ray slot (rays
+//   may interleave beat by beat, §8.10; a ray's slot is the low log2(RaySlots) bits of `ray`,
+//   each slot a register written by its beats); a ray's first beat uses d_prev = d. Segment
+//   [lo, hi] = [min, max](d_prev, d); hit_i = i < interval_count_i && lo <= HI_i && hi >= LO_i,
+//   all eight in parallel; the first hit's INTERVAL_RGBA, else 0.
 // Flow control: one global enable, as dmvr_interpolate: the stage registers (and the RAMs'
 // read registers) advance whenever the output dmvr_skid_buffer can take a beat (its registered
 // in_ready_o, which is also in_ready_o), so in_ready_o, out_valid_o and out_data_o come from
@@ -39,7 +40,8 @@
 `default_nettype none
 
 module dmvr_classify #(
-  parameter int unsigned RayBits = 8,
+  parameter int unsigned RayBits  = 8,
+  parameter int unsigned RaySlots = 1,  // rays interleaved: a power of 2, <= 2^RayBits
   // Derived, do not override: the formats and stream widths.
   localparam int unsigned D = dmvr_fixed_pkg::DENSITY_BITS,
   localparam int unsigned W = dmvr_fixed_pkg::WEIGHT_BITS,
@@ -82,6 +84,10 @@ module dmvr_classify #(
   if (RayBits < 1) begin : g_bad_ray_bits
     $error("dmvr_classify: RayBits must be >= 1");
   end
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || $clog2(RaySlots) > RayBits)
+  begin : g_bad_ray_slots
+    $error("dmvr_classify: RaySlots must be a power of 2 and at most 2^RayBits");
+  end
   if (T > W) begin : g_bad_tf_frac
     $error("dmvr_classify: TF_FRAC_BITS must be <= WEIGHT_BITS");
   end
@@ -90,6 +96,8 @@ module dmvr_classify #(
   localparam int unsigned InGradOff = DensW;
   localparam int unsigned InCtlOff = DensW + GradW;
   localparam int unsigned FirstBit = InCtlOff + 0;
+  localparam int unsigned RayLsb   = InCtlOff + 3;
+  localparam int unsigned SlotBits = RaySlots > 1 ? $clog2(RaySlots) : 1;
 
   logic en;  // every stage register advances
   logic in_fire;
@@ -218,16 +226,22 @@ module dmvr_classify #(
   end
 
   // ---- Interval mode: stage 1 forms the segment, stage 2 compares, stage 3 selects. ----
-  logic [DensW-1:0] dprev_q, prev, seg_lo, seg_hi, s1_lo_q, s1_hi_q;
+  logic [DensW-1:0] dprev_q [RaySlots];  // each slot's previous density
+  logic [DensW-1:0] prev, seg_lo, seg_hi, s1_lo_q, s1_hi_q;
+  logic [SlotBits-1:0] in_slot;
 
-  assign prev   = in_first ? in_dens : dprev_q;
+  assign in_slot = RaySlots > 1 ? in_data_i[RayLsb +: SlotBits] : '0;
+  assign prev   = in_first ? in_dens : dprev_q[in_slot];
   assign seg_lo = (prev < in_dens) ? prev : in_dens;
   assign seg_hi = (prev < in_dens) ? in_dens : prev;
 
   always_ff @(posedge clk_i) begin
     if (in_fire) begin
-      dprev_q <= in_dens;
+      dprev_q[in_slot] <= in_dens;
     end
+  end
+
+  always_ff @(posedge clk_i) begin
     if (en) begin
       s1_lo_q <= seg_lo;
       s1_hi_q <= seg_hi;

@@ -12,12 +12,16 @@
 //   (u(A+1).A <= 2^A), then ctl[3 + RayBits] (§8.8: first, last, empty, ray; an empty beat
 //   is a whole ray without samples, its other fields are ignored). ert_i is ERT u(Q+1).Q and
 //   mip_i the MIP mode, both held constant during a frame.
+//   Ray slots (ray queueing, §8.10): rays may interleave beat by beat; a ray's slot is the low
+//   log2(RaySlots) bits of its `ray` (RaySlots 1: one slot, rays back to back). Each slot keeps
+//   its own Acc, Col and dropping state; a slot's beats come in ray order and its rays one
+//   after another.
 //   MIP (mip_i = 1): every beat is a whole ray (first = last = 1, the classified largest
 //   density, dmvr_mip) or its empty beat; pixel channel asr_rnd(c_i * a * 255, C + A), black
 //   for an empty ray, never terminated, no stop.
 //   pixel_data_o, LSB first: rgb[3 x 8] (r, g, b: asr_rnd(Col_i * 255, Q)), terminated (ERT
-//   stopped the ray before its last sample). One beat per ray: after its last sample, its
-//   empty beat, or the sample that reached ERT.
+//   stopped the ray before its last sample), ray [RayBits] (the ending beat's). One beat per
+//   ray: after its last sample, its empty beat, or the sample that reached ERT.
 //   Per sample: wgt = asr_rnd((2^Q - Acc) * a, A); Col_i = min(2^Q, Col_i + asr_rnd(wgt * c_i,
 //   C)); Acc = min(2^Q, Acc + wgt). A sample with a != 0 whose Acc reaches ERT ends the ray
 //   (a transparent sample changes nothing, so it cannot: pipeline.cpp does not composite it).
@@ -37,12 +41,13 @@
 module dmvr_composite #(
   parameter  int unsigned CountBits = 32,  // discarded_o, samples_o
   parameter  int unsigned RayBits   = 8,
+  parameter  int unsigned RaySlots  = 1,   // rays interleaved: a power of 2, <= 2^RayBits
   localparam int unsigned C         = dmvr_fixed_pkg::COLOR_BITS,
   localparam int unsigned A         = dmvr_fixed_pkg::ALPHA_BITS,
   localparam int unsigned Q         = dmvr_fixed_pkg::ACCUM_BITS,
   localparam int unsigned CtlWidth  = 3 + RayBits,
   localparam int unsigned InWidth   = 3 * (C + 1) + (A + 1) + CtlWidth,
-  localparam int unsigned PixWidth  = 3 * 8 + 1
+  localparam int unsigned PixWidth  = 3 * 8 + 1 + RayBits
 ) (
   input  logic                 clk_i,
   input  logic                 rst_i,
@@ -70,6 +75,10 @@ module dmvr_composite #(
   if (RayBits < 1) begin : g_bad_ray_bits
     $error("dmvr_composite: RayBits must be at least 1");
   end
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || $clog2(RaySlots) > RayBits)
+  begin : g_bad_ray_slots
+    $error("dmvr_composite: RaySlots must be a power of 2 and at most 2^RayBits");
+  end
   if (Q < A || Q < C || A < 1 || C < 1) begin : g_bad_formats
     $error("dmvr_composite: needs 1 <= ALPHA_BITS, COLOR_BITS <= ACCUM_BITS");
   end
@@ -93,9 +102,16 @@ module dmvr_composite #(
   localparam logic [Q:0]   One = (Q + 1)'(1) << Q;          // 1.0 in u(Q+1).Q
   localparam logic [Q+1:0] OneWide = (Q + 2)'(1) << Q;
 
+  // A ray's state lives in its slot, the low SlotBits of its `ray` (one slot: bit 0, unused).
+  localparam int unsigned SlotBits = RaySlots > 1 ? $clog2(RaySlots) : 1;
+
   // ---- stage 0: the Acc recurrence, termination, dropping ----
-  logic [Q:0]     acc_q, acc_d;             // opacity accumulator of the ray in flight
-  logic           drop_q, drop_d;           // the ray terminated; drop up to its last beat
+  logic [Q:0]     acc_q [RaySlots];         // opacity accumulator of each slot's ray
+  logic [RaySlots-1:0] drop_q;              // the slot's ray terminated; drop up to its last
+  logic [Q:0]     acc, acc_d;
+  logic           drop, drop_d;
+  logic [SlotBits-1:0] in_slot;
+  logic [RayBits-1:0]  in_ray;
   logic           stop_q;
   logic [RayBits-1:0] stop_ray_q;
   logic [CountBits-1:0] discarded_q, samples_q;
@@ -115,28 +131,33 @@ module dmvr_composite #(
   logic [Q:0]     s1_wgt_q;
   logic [3*(C+1)-1:0] s1_colour_q;
   logic           s1_end_q, s1_term_q;
+  logic [RayBits-1:0] s1_ray_q;
 
   assign in_alpha = in_data_i[AlphaLsb +: A + 1];
   assign in_last  = in_data_i[LastBit];
   assign in_empty = in_data_i[EmptyBit];
+  assign in_ray   = in_data_i[RayLsb +: RayBits];
+  assign in_slot  = RaySlots > 1 ? in_ray[SlotBits-1:0] : '0;
+  assign acc      = acc_q[in_slot];
+  assign drop     = drop_q[in_slot];
   assign in_ready_o = adv;
   assign in_fire  = in_valid_i & in_ready_o;
 
   always_comb begin
-    trans   = One - acc_q;
+    trans   = One - acc;
     wgt     = (Q + 1)'((WgtProdW'(trans) * WgtProdW'(in_alpha) + RndA) >> A);
-    acc_sum = (Q + 2)'(acc_q) + (Q + 2)'(wgt);
+    acc_sum = (Q + 2)'(acc) + (Q + 2)'(wgt);
     acc_new = (acc_sum > OneWide) ? One : acc_sum[Q:0];
     reach   = ~mip_i & ~in_empty & (in_alpha != '0) & (acc_new >= ert_i);
     ends    = in_empty | in_last | reach;
   end
 
   always_comb begin
-    acc_d      = acc_q;
-    drop_d     = drop_q;
+    acc_d      = acc;
+    drop_d     = drop;
     s1_valid_d = 1'b0;
     if (in_fire) begin
-      if (drop_q) begin
+      if (drop) begin
         drop_d = ~in_last;
       end else begin
         s1_valid_d = 1'b1;
@@ -149,20 +170,35 @@ module dmvr_composite #(
   // Control state and the accumulators (a ray starts from Acc = 0) are reset.
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
-      acc_q       <= '0;
-      drop_q      <= 1'b0;
+      for (int i = 0; i < RaySlots; i++) acc_q[i] <= '0;
+    end else if (in_fire) begin
+      acc_q[in_slot] <= acc_d;
+    end
+  end
+
+  // A whole-vector update: Yosys 0.23's netlist lost variable-index bit writes here.
+  logic [RaySlots-1:0] in_mask;
+  assign in_mask = RaySlots'(1) << in_slot;
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      drop_q <= '0;
+    end else if (in_fire) begin
+      drop_q <= (drop_q & ~in_mask) | ({RaySlots{drop_d}} & in_mask);
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
       stop_q      <= 1'b0;
       discarded_q <= '0;
       samples_q   <= '0;
       s1_valid_q  <= 1'b0;
     end else begin
-      acc_q  <= acc_d;
-      drop_q <= drop_d;
-      stop_q <= in_fire & ~drop_q & reach & ~in_last;
-      if (in_fire && drop_q) begin
+      stop_q <= in_fire & ~drop & reach & ~in_last;
+      if (in_fire && drop) begin
         discarded_q <= discarded_q + CountBits'(1);
       end
-      if (in_fire && !drop_q && !in_empty && !mip_i) begin
+      if (in_fire && !drop && !in_empty && !mip_i) begin
         samples_q <= samples_q + CountBits'(1);
       end
       if (adv) begin
@@ -173,7 +209,7 @@ module dmvr_composite #(
 
   always_ff @(posedge clk_i) begin
     if (in_fire) begin
-      stop_ray_q <= in_data_i[RayLsb +: RayBits];
+      stop_ray_q <= in_ray;
     end
   end
 
@@ -184,42 +220,46 @@ module dmvr_composite #(
       s1_colour_q <= in_data_i[0 +: 3 * (C + 1)];
       s1_end_q    <= ends;
       s1_term_q   <= reach & ~in_last;
+      s1_ray_q    <= in_ray;
     end
   end
 
   // ---- stage 1: colour terms and the Col accumulators ----
-  logic [3*(Q+1)-1:0] col_q, col_d, col_new;
+  logic [3*(Q+1)-1:0] col_q [RaySlots];
+  logic [3*(Q+1)-1:0] slot_col, col_new;  // slot_col: Col of the stage-1 beat's slot
+  logic [SlotBits-1:0] s1_slot;
   logic               s2_valid_q, s2_valid_d;
   logic [3*(Q+1)-1:0] s2_col_q;
   logic [3*MipProdW-1:0] mip_prod, s2_mip_q;  // MIP: c_i * a
   logic               s2_term_q;
+  logic [RayBits-1:0] s2_ray_q;
 
+  assign s1_slot = RaySlots > 1 ? s1_ray_q[SlotBits-1:0] : '0;
+  assign slot_col = col_q[s1_slot];
   for (genvar i = 0; i < 3; i++) begin : g_col
     logic [C:0]   c;
     logic [Q:0]   term;
     logic [Q+1:0] sum;
     assign c    = s1_colour_q[i * (C + 1) +: C + 1];
     assign term = (Q + 1)'((ColProdW'(s1_wgt_q) * ColProdW'(c) + RndC) >> C);
-    assign sum  = (Q + 2)'(col_q[i * (Q + 1) +: Q + 1]) + (Q + 2)'(term);
+    assign sum  = (Q + 2)'(slot_col[i * (Q + 1) +: Q + 1]) + (Q + 2)'(term);
     assign col_new[i * (Q + 1) +: Q + 1] = (sum > OneWide) ? One : sum[Q:0];
     assign mip_prod[i * MipProdW +: MipProdW] = MipProdW'(c) * MipProdW'(s1_wgt_q[A:0]);
   end
+  assign s2_valid_d = s1_valid_q & s1_end_q;
 
-  always_comb begin
-    col_d      = col_q;
-    s2_valid_d = 1'b0;
-    if (s1_valid_q) begin
-      col_d      = s1_end_q ? '0 : col_new;
-      s2_valid_d = s1_end_q;
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      for (int i = 0; i < RaySlots; i++) col_q[i] <= '0;
+    end else if (adv && s1_valid_q) begin
+      col_q[s1_slot] <= s1_end_q ? '0 : col_new;
     end
   end
 
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
-      col_q      <= '0;
       s2_valid_q <= 1'b0;
     end else if (adv) begin
-      col_q      <= col_d;
       s2_valid_q <= s2_valid_d;
     end
   end
@@ -229,6 +269,7 @@ module dmvr_composite #(
       s2_col_q  <= col_new;
       s2_mip_q  <= mip_prod;
       s2_term_q <= s1_term_q;
+      s2_ray_q  <= s1_ray_q;
     end
   end
 
@@ -244,7 +285,8 @@ module dmvr_composite #(
     assign pix[i * 8 +: 8] = mip_i ? 8'((((prod << 8) - prod) + RndCA) >> (C + A))
                                    : 8'((((col << 8) - col) + RndQ) >> Q);
   end
-  assign pix[PixWidth-1] = s2_term_q;
+  assign pix[24]             = s2_term_q;
+  assign pix[25 +: RayBits]  = s2_ray_q;
 
   dmvr_skid_buffer #(
     .Width(PixWidth)
@@ -278,18 +320,18 @@ module dmvr_composite #(
              in_data_i[2 * (C + 1) +: C + 1] <= (C + 1)'(1) << C);
   // The guards of §8.7 never engage on such input.
   AccGuard: assert property (@(posedge clk_i) disable iff (rst_i)
-              in_fire && !drop_q && !in_empty |-> acc_sum <= OneWide);
+              in_fire && !drop && !in_empty |-> acc_sum <= OneWide);
   // In MIP mode every beat is a whole ray.
   MipWhole: assert property (@(posedge clk_i) disable iff (rst_i)
               in_valid_i && mip_i |-> in_data_i[CtlLsb] && in_data_i[LastBit]);
   // An empty beat is a whole ray: it never arrives inside one.
-  logic in_ray_q;
+  logic [RaySlots-1:0] in_ray_q;  // the slot's ray has begun and not ended
   always_ff @(posedge clk_i) begin
-    if (rst_i) in_ray_q <= 1'b0;
-    else if (in_fire) in_ray_q <= ~in_empty & ~in_last;
+    if (rst_i) in_ray_q <= '0;
+    else if (in_fire) in_ray_q[in_slot] <= ~in_empty & ~in_last;
   end
   EmptyAlone: assert property (@(posedge clk_i) disable iff (rst_i)
-                in_fire && in_empty |-> !in_ray_q);
+                in_fire && in_empty |-> !in_ray_q[in_slot]);
 `endif
 
 endmodule

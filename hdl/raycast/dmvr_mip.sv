@@ -12,6 +12,8 @@
 //   sent with its `last` beat: density = the largest of the ray, pass = the last beat's,
 //   ctl = first = last = 1 and the ray's `ray`; an empty beat passes unchanged. samples_o
 //   counts the non-empty beats taken in MIP mode (every lattice sample, §8.8), wrapping.
+//   Rays may interleave beat by beat (ray queueing, §8.10): the maximum is kept per slot, the
+//   low log2(RaySlots) bits of `ray`; a slot's beats come in ray order.
 // The running maximum is a one-cycle recurrence (a compare and a select); the output register
 // is a dmvr_skid_buffer, so in_ready_o is its registered ready.
 `default_nettype none
@@ -19,6 +21,7 @@
 module dmvr_mip #(
   parameter  int unsigned PassWidth = 1,
   parameter  int unsigned RayBits   = 8,
+  parameter  int unsigned RaySlots  = 1,   // rays interleaved: a power of 2, <= 2^RayBits
   parameter  int unsigned CountBits = 32,
   localparam int unsigned DW        = dmvr_fixed_pkg::DENSITY_BITS + dmvr_fixed_pkg::WEIGHT_BITS,
   localparam int unsigned CtlWidth  = 3 + RayBits,
@@ -43,13 +46,21 @@ module dmvr_mip #(
   if (PassWidth < 1 || RayBits < 1 || CountBits < 1 || CountBits > 64) begin : g_bad_params
     $error("dmvr_mip: needs PassWidth >= 1, RayBits >= 1, CountBits 1..64");
   end
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || $clog2(RaySlots) > RayBits)
+  begin : g_bad_ray_slots
+    $error("dmvr_mip: RaySlots must be a power of 2 and at most 2^RayBits");
+  end
 
   localparam int unsigned CtlLsb   = DW + PassWidth;
   localparam int unsigned FirstBit = CtlLsb;
   localparam int unsigned LastBit  = CtlLsb + 1;
   localparam int unsigned EmptyBit = CtlLsb + 2;
+  localparam int unsigned RayLsb   = CtlLsb + 3;
+  localparam int unsigned SlotBits = RaySlots > 1 ? $clog2(RaySlots) : 1;
 
-  logic [DW-1:0]        density, largest_q, largest;
+  logic [DW-1:0]        largest_q [RaySlots];  // each slot's running maximum
+  logic [DW-1:0]        density, largest;
+  logic [SlotBits-1:0]  in_slot;
   logic                 in_fire, in_first, in_last, in_empty;
   logic                 out_valid;
   logic [Width-1:0]     out_data;
@@ -60,7 +71,8 @@ module dmvr_mip #(
   assign in_last  = in_data_i[LastBit];
   assign in_empty = in_data_i[EmptyBit];
   assign in_fire  = in_valid_i & in_ready_o;
-  assign largest  = (in_first || density > largest_q) ? density : largest_q;
+  assign in_slot  = RaySlots > 1 ? in_data_i[RayLsb +: SlotBits] : '0;
+  assign largest  = (in_first || density > largest_q[in_slot]) ? density : largest_q[in_slot];
 
   always_comb begin
     out_valid = in_valid_i;
@@ -74,7 +86,7 @@ module dmvr_mip #(
 
   always_ff @(posedge clk_i) begin
     if (in_fire) begin
-      largest_q <= largest;
+      largest_q[in_slot] <= largest;
     end
   end
 

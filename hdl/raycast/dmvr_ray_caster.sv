@@ -1,7 +1,8 @@
 // dmvr_ray_caster: walks a frame's pixels in raster order and issues each ray's lattice samples.
 //   Latency   : start -> first beat about 2·P + 3·NEWTON_STEPS + 17 cycles (87 by default); then
 //               one sample per clock while smp_ready_i is high and set-up keeps up (one ray
-//               per 13 + 3·NEWTON_STEPS + P cycles, see Structure)
+//               per 13 + 3·NEWTON_STEPS + P cycles, see Structure); up to RaySlots rays in
+//               flight, their beats interleaved
 //   Interfaces: frame registers (plain inputs, constant during a frame), seed_* host table
 //               write (to dmvr_rsqrt), start_i/busy_o, smp_* sample stream (valid/ready),
 //               stop_* and skip_* pulses from later units (no ready), rays_o
@@ -14,21 +15,26 @@
 //   width_i, height_i [13]: 1..8191 pixels. vol_dim_i [3 × (DIM_BITS+1)]: n_x, n_y, n_z
 //   (registered: a change applies from the next cycle).
 //   org_00_i, org_du_i, org_dv_i [3 × P] s(P).F; dir_00_i, dir_du_i, dir_dv_i [3 × DW] s(DW).U;
-//   step_scale_i [3 × (F+5)] u(F+5).F. Every vector LSB first (x, y, z). The host keeps every
-//   pixel's origin in s(P) and direction in s(DW) (they are affine in px, py: the four corner
-//   pixels decide); the caster forms them by exact incremental additions in those widths.
+//   step_scale_i [3 × (F+5)] u(F+5).F. Every vector LSB first (x, y, z). ray_slots_i
+//   [log2(RaySlots + 1)]: the slots in use (RAY_SLOTS; 0 counts as 1, more than RaySlots as
+//   RaySlots). The host keeps every pixel's origin in s(P) and direction in s(DW) (they are
+//   affine in px, py: the four corner pixels decide); the caster forms them by exact
+//   incremental additions in those widths.
 //   seed_we_i, seed_addr_i, seed_data_i: dmvr_rsqrt's SEED write port.
 //   start_i: a one-cycle pulse starts a frame (ignored while busy_o). busy_o: high from the
 //   start until the frame's last beat has left (smp_valid_o && smp_ready_i).
 //   smp_data_o, LSB first: pos x, y, z [PX each, unsigned, 0 <= p_i <= (n_i - 1)·2^F], then
-//   ctl [3 + RayBits]: first, last, empty, ray (the pixel index py·width + px mod 2^RayBits).
+//   ctl [3 + RayBits]: first, last, empty, ray (§8.10: the ray's slot in the low
+//   log2(RaySlots) bits, above them the pixel index py·width + px mod 2^(RayBits -
+//   log2(RaySlots))). A slot's beats come in ray order and its rays in raster order; the
+//   slots' beats interleave.
 //   A ray that misses the box is one beat with first = last = empty = 1 (pos don't care).
-//   stop_i, stop_ray_i: if ray stop_ray_i is the ray being issued and its last beat has not
+//   stop_i, stop_ray_i: if ray stop_ray_i is in a slot and its last beat has not
 //   been issued (a beat in the output register counts as issued), its next issued beat (the
 //   one after the beat presented now, if any) carries last = 1, at the next lattice position;
 //   then the caster moves on. Otherwise ignored.
-//   skip_valid_i, skip_ray_i, skip_count_i [CountBits = P]: if ray skip_ray_i is the ray being
-//   issued, its last beat has not been issued and no stop is pending for it, its next issued
+//   skip_valid_i, skip_ray_i, skip_count_i [CountBits = P]: if ray skip_ray_i is in a slot,
+//   its last beat has not been issued and no stop is pending for it, its next issued
 //   beat moves from lattice index k to min(k + count, k_last) (p += m·step, exact, computed by
 //   a P-cycle shift-and-add during which the ray issues nothing; skips arriving meanwhile
 //   add up). Clamping at k_last keeps every ray ending in exactly one `last` beat: a skip past
@@ -49,13 +55,16 @@
 //   by a P-cycle shift-and-add while the front end sets up the next ray, and pushes the ray
 //   into a 2-entry FIFO. Throughput: one ray per 13 + 3·NEWTON_STEPS + P cycles of the front
 //   end (51 by default, 38 in narrow; the back end needs P + 1), latency about twice that,
-//   overlapped with the sampling of the rays ahead of it. The sampler takes rays from the FIFO
-//   with no gap between rays and issues one beat per clock into its output register (the
-//   unit's output flop).
+//   overlapped with the sampling of the rays ahead of it. The sampler holds RaySlots rays,
+//   each slot with its position, count and skip shift-and-add. A ray from the FIFO goes into the
+//   lowest free slot in use (a slot issuing its ray's last beat counts as free, so rays follow
+//   each other without a gap); every clock the output register (the unit's output flop) takes
+//   one beat from the first slot after the last one served that can issue (round robin).
 `default_nettype none
 
 module dmvr_ray_caster #(
   parameter  int unsigned RayBits   = 8,
+  parameter  int unsigned RaySlots  = 1,   // rays in flight at most: a power of 2
   localparam int unsigned F         = dmvr_fixed_pkg::POS_FRAC,
   localparam int unsigned P         = dmvr_fixed_pkg::POS_INT + F,
   localparam int unsigned PX        = dmvr_fixed_pkg::DIM_BITS + F,
@@ -67,7 +76,9 @@ module dmvr_ray_caster #(
   localparam int unsigned SeedAddrBits = $clog2(3 << (S - 2)),
   localparam int unsigned CountBits = P,
   localparam int unsigned CtlWidth  = 3 + RayBits,
-  localparam int unsigned SmpWidth  = 3 * PX + CtlWidth
+  localparam int unsigned SmpWidth  = 3 * PX + CtlWidth,
+  localparam int unsigned SlotBits  = $clog2(RaySlots),  // the low bits of `ray`
+  localparam int unsigned UseBits   = $clog2(RaySlots + 1)
 ) (
   input  logic                    clk_i,
   input  logic                    rst_i,
@@ -82,6 +93,7 @@ module dmvr_ray_caster #(
   input  logic [3*DW-1:0]         dir_du_i,
   input  logic [3*DW-1:0]         dir_dv_i,
   input  logic [3*SSW-1:0]        step_scale_i,
+  input  logic [UseBits-1:0]      ray_slots_i,
 
   input  logic                    seed_we_i,
   input  logic [SeedAddrBits-1:0] seed_addr_i,
@@ -103,8 +115,9 @@ module dmvr_ray_caster #(
   output logic [31:0]             rays_o
 );
 
-  if (RayBits < 1) begin : g_bad_ray_bits
-    $error("dmvr_ray_caster: RayBits must be >= 1");
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || RayBits <= SlotBits) begin
+  : g_bad_ray_bits
+    $error("dmvr_ray_caster: RaySlots must be a power of 2 and RayBits > log2(RaySlots)");
   end
 
   localparam int unsigned QB   = 2 * DW;      // q = d·d
@@ -112,8 +125,9 @@ module dmvr_ray_caster #(
   localparam int unsigned UM   = R + 2;       // |u|
   localparam int unsigned SM   = F + 7;       // |step|
   localparam int unsigned CntW = $clog2(P + 1);
-  // FIFO entry: p_first, step (both modulo 2^PX), rem = k_last - k_first, ray, miss, frame end.
-  localparam int unsigned EntW = 6 * PX + P + RayBits + 2;
+  localparam int unsigned PixBits = RayBits - SlotBits;  // of the pixel index, in `ray`
+  // FIFO entry: p_first, step (both modulo 2^PX), rem = k_last - k_first, pixel, miss, frame end.
+  localparam int unsigned EntW = 6 * PX + P + PixBits + 2;
 
   // ------------------------------------------------------------------------------------------
   // Set-up engine
@@ -125,7 +139,7 @@ module dmvr_ray_caster #(
 
   setup_e             st_q;
   logic [12:0]        px_q, py_q;
-  logic [RayBits-1:0] ray_no_q;
+  logic [PixBits-1:0] ray_no_q;
   logic [3*DW-1:0]    dir_row_q, dir_q;
   logic [3*P-1:0]     org_row_q, org_q;
   logic               frame_last;
@@ -155,7 +169,7 @@ module dmvr_ray_caster #(
   // The back end: p_first = o + k_first·step by shift-and-add, then the push into the FIFO;
   // it works on one ray while the front end above sets up the next.
   logic               bk_valid_q, bk_push_q, bk_flast_q, bk_miss_q;
-  logic [RayBits-1:0] bk_ray_q;
+  logic [PixBits-1:0] bk_ray_q;
   logic [CntW-1:0]    bk_cnt_q;
   logic [P-1:0]       bk_kshift_q, bk_krem_q;
   logic [3*PX-1:0]    bk_org_q, bk_step_q, bk_acc_q;
@@ -435,7 +449,7 @@ module dmvr_ray_caster #(
       end
       StHand: begin
         if (!bk_valid_q && !frame_last) begin
-          ray_no_q <= ray_no_q + RayBits'(1);
+          ray_no_q <= ray_no_q + PixBits'(1);
           if (px_q == width_i - 13'd1) begin
             px_q <= '0;
             py_q <= py_q + 13'd1;
@@ -480,117 +494,218 @@ module dmvr_ray_caster #(
   assign unused_level = ^fifo_level;
 
   // ------------------------------------------------------------------------------------------
-  // Sampler
+  // Sampler: RaySlots ray slots sharing one stepping datapath and one skip multiplier
   // ------------------------------------------------------------------------------------------
-  logic               run_q, first_q, empty_q, flast_q, stop_pend_q, mul_q;
-  logic [RayBits-1:0] ray_q;
-  logic [3*PX-1:0]    p_q, step_q, macc_q;
-  logic [P-1:0]       rem_q, mshift_q;
-  logic [P:0]         skip_pend_q;
-  logic [CntW-1:0]    mcnt_q;
-  logic               ovalid_q, oflast_q;
+  localparam int unsigned SlotW = RaySlots > 1 ? SlotBits : 1;
+
+  // Per slot: the ray in it (registers written only through the shared datapaths below).
+  logic [RaySlots-1:0] run_q, first_q, empty_q, stop_pend_q;
+  logic [PixBits-1:0] pix_q [RaySlots];
+  logic [3*PX-1:0]    p_q [RaySlots];
+  logic [3*PX-1:0]    step_q [RaySlots];
+  logic [P-1:0]       rem_q [RaySlots];
+  logic [P:0]         skip_pend_q [RaySlots];  // skips waiting for the multiplier (saturated)
+
+  logic               ovalid_q, flast_loaded_q;
   logic [SmpWidth-1:0] odata_q;
   logic [31:0]        rays_q;
   logic               busy_q;
+  logic               out_free, load_ray, any_grant, any_free, issue, issue_last;
+  logic [SlotW-1:0]   rr_q, grant_idx, load_idx;
+  logic [RaySlots-1:0] can_issue, usable, free, skip_waits;
 
-  logic               slot, stop_hit, skip_hit, skip_start, pend_start, issue, issue_last;
-  logic               load_ray;
-  logic [P-1:0]       skip_m, pend_m;
-  logic [P:0]         pend_sum;
+  // The skip multiplier: p += m·step by a P-cycle shift-and-add for one slot at a time.
+  logic               mul_q, mul_pick;
+  logic [SlotW-1:0]   mul_slot_q, pick_idx;
+  logic [3*PX-1:0]    macc_q, mstep_q, mul_sum;
+  logic [P-1:0]       mshift_q, pick_m;
+  logic [CntW-1:0]    mcnt_q;
 
-  assign slot     = !ovalid_q || smp_ready_i;
-  assign stop_hit = stop_i && run_q && (stop_ray_i == ray_q);
-  assign skip_hit = skip_valid_i && run_q && !empty_q && !stop_pend_q && (skip_ray_i == ray_q);
-  // A skip starts a shift-and-add when the sampler is free and the ray has samples left.
-  assign skip_start = skip_hit && !mul_q && (skip_count_i != '0) && (rem_q != '0);
-  assign skip_m     = (skip_count_i < rem_q) ? skip_count_i : rem_q;
-  // Skips that arrived during a shift-and-add: one more for their sum, right after it (also
-  // when a stop came after them: a skip taken before the stop still counts).
-  assign pend_start = !mul_q && !skip_start && run_q && (skip_pend_q != '0) && (rem_q != '0);
-  assign pend_m     = (skip_pend_q < (P+1)'(rem_q)) ? P'(skip_pend_q) : rem_q;
-  assign issue      = run_q && !mul_q && !skip_start && !pend_start && slot;
-  assign issue_last = issue && (empty_q || (rem_q == '0) || stop_hit || stop_pend_q);
-  assign load_ray   = fifo_out_valid && (!run_q || issue_last);
-  assign fifo_out_ready = load_ray;
+  assign out_free = !ovalid_q || smp_ready_i;
+
+  // A pulse names its slot in the low bits of its ray; it hits if that slot's ray has the rest.
+  logic [SlotW-1:0] stop_slot, skip_slot;
+  logic             stop_hit, skip_hit;
+  logic [P:0]       skip_sum;
+  assign stop_slot = RaySlots > 1 ? stop_ray_i[SlotW-1:0] : '0;
+  assign skip_slot = RaySlots > 1 ? skip_ray_i[SlotW-1:0] : '0;
+  assign stop_hit  = stop_i && run_q[stop_slot] &&
+                     pix_q[stop_slot] == stop_ray_i[RayBits-1 -: PixBits];
+  // A skip counts when the ray has samples left, is not empty and no stop is pending for it.
+  assign skip_hit  = skip_valid_i && run_q[skip_slot] && !empty_q[skip_slot] &&
+                     !stop_pend_q[skip_slot] && skip_count_i != '0 &&
+                     rem_q[skip_slot] != '0 &&
+                     pix_q[skip_slot] == skip_ray_i[RayBits-1 -: PixBits];
   // Saturated at 2^P - 1 (>= every rem): the clamp to rem makes that exact.
-  assign pend_sum   = ((skip_pend_q + (P+1)'(skip_count_i)) > (P+1)'({P{1'b1}})) ?
-                      (P+1)'({P{1'b1}}) : skip_pend_q + (P+1)'(skip_count_i);
+  assign skip_sum  = ((skip_pend_q[skip_slot] + (P+1)'(skip_count_i)) > (P+1)'({P{1'b1}})) ?
+                     (P+1)'({P{1'b1}}) : skip_pend_q[skip_slot] + (P+1)'(skip_count_i);
+
+  for (genvar s = 0; s < RaySlots; s++) begin : g_slot
+    // A slot issues nothing while a skip of its ray waits or multiplies (or arrives now).
+    assign skip_waits[s] = skip_pend_q[s] != '0 || (mul_q && mul_slot_q == SlotW'(s)) ||
+                           (skip_hit && skip_slot == SlotW'(s));
+    assign can_issue[s]  = run_q[s] && !skip_waits[s];
+    // Slots at or above RAY_SLOTS stay empty (slot 0 is always used).
+    assign usable[s] = (s == 0) || (UseBits'(s) < ray_slots_i);
+    assign free[s]   = usable[s] && (!run_q[s] || (issue_last && grant_idx == SlotW'(s)));
+  end
+
+  // Round robin: the first slot after the last one granted that can issue; rays from the FIFO
+  // go into the lowest free slot (one ending its ray now counts as free); the multiplier takes
+  // the lowest slot with a skip waiting.
+  if (RaySlots == 1) begin : g_one_slot
+    assign grant_idx = '0;
+    assign any_grant = can_issue[0];
+    assign load_idx  = '0;
+    assign any_free  = free[0];
+    assign pick_idx  = '0;
+    logic unused_rr;
+    assign unused_rr = ^rr_q;
+  end else begin : g_slots
+    always_comb begin
+      grant_idx = rr_q;
+      any_grant = 1'b0;
+      for (int i = RaySlots; i >= 1; i--) begin  // the last match, the nearest after rr_q, wins
+        if (can_issue[SlotW'(rr_q + SlotW'(i))]) begin
+          grant_idx = SlotW'(rr_q + SlotW'(i));
+          any_grant = 1'b1;
+        end
+      end
+    end
+    always_comb begin
+      load_idx = '0;
+      any_free = 1'b0;
+      pick_idx = '0;
+      for (int i = RaySlots - 1; i >= 0; i--) begin
+        if (free[i]) begin
+          load_idx = SlotW'(i);
+          any_free = 1'b1;
+        end
+        if (skip_pend_q[i] != '0) pick_idx = SlotW'(i);
+      end
+    end
+  end
+  assign issue          = any_grant && out_free;
+  assign issue_last     = issue && (empty_q[grant_idx] || rem_q[grant_idx] == '0 ||
+                                    stop_pend_q[grant_idx] ||
+                                    (stop_hit && stop_slot == grant_idx));
+  assign load_ray       = fifo_out_valid && any_free;
+  assign fifo_out_ready = load_ray;
+  assign mul_pick       = !mul_q && skip_pend_q[pick_idx] != '0;
+  assign pick_m         = (skip_pend_q[pick_idx] < (P+1)'(rem_q[pick_idx])) ?
+                          P'(skip_pend_q[pick_idx]) : rem_q[pick_idx];
+  // The granted slot's next position and count; the picked slot's count after its skip.
+  logic [3*PX-1:0] stepped;
+  logic [P-1:0]    counted, skipped;
+  for (genvar a = 0; a < 3; a++) begin : g_step
+    assign stepped[a*PX +: PX] = p_q[grant_idx][a*PX +: PX] + step_q[grant_idx][a*PX +: PX];
+  end
+  assign counted = rem_q[grant_idx] - P'(1);
+  assign skipped = rem_q[pick_idx] - pick_m;
+  // The last product bit: p += m·step (the sum of this cycle's accumulator update).
+  for (genvar a = 0; a < 3; a++) begin : g_mul_sum
+    assign mul_sum[a*PX +: PX] = p_q[mul_slot_q][a*PX +: PX] + (macc_q[a*PX +: PX] << 1) +
+                                 (mshift_q[P-1] ? mstep_q[a*PX +: PX] : '0);
+  end
+
+  // The slots' registers: a slot takes the FIFO's ray when loaded, the stepped position when
+  // granted, the multiplier's result when it ends, and the pulses for its ray. (No two of the
+  // loaded, granted and multiplying slots are the same, but a slot ending its ray now may be
+  // loaded: the load comes last.) The one-bit flags are whole vectors under one-hot masks:
+  // Yosys 0.23's netlists lost variable-index bit writes.
+  logic mul_done;
+  logic [RaySlots-1:0] ended, advanced, loaded, stopped;
+  assign mul_done    = mul_q && mcnt_q == CntW'(1);
+  assign ended       = {RaySlots{issue_last}} & (RaySlots'(1) << grant_idx);
+  assign advanced = {RaySlots{issue && !issue_last}} & (RaySlots'(1) << grant_idx);
+  assign loaded      = {RaySlots{load_ray}} & (RaySlots'(1) << load_idx);
+  assign stopped     = {RaySlots{stop_hit}} & (RaySlots'(1) << stop_slot);
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      run_q <= '0;
+    end else begin
+      run_q <= (run_q & ~ended) | loaded;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    first_q     <= (first_q & ~advanced) | loaded;
+    stop_pend_q <= (stop_pend_q | stopped) & ~loaded;
+    empty_q     <= (empty_q & ~loaded) | ({RaySlots{fifo_out[EntW-2]}} & loaded);
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (issue && !issue_last) begin
+      rem_q[grant_idx]   <= counted;
+      p_q[grant_idx]     <= stepped;
+    end
+    if (skip_hit) skip_pend_q[skip_slot] <= skip_sum;
+    if (mul_pick) begin
+      rem_q[pick_idx]       <= skipped;
+      skip_pend_q[pick_idx] <= (skip_hit && skip_slot == pick_idx) ? (P+1)'(skip_count_i) : '0;
+    end
+    if (mul_done) p_q[mul_slot_q] <= mul_sum;
+    if (load_ray) begin
+      {pix_q[load_idx], rem_q[load_idx], step_q[load_idx], p_q[load_idx]} <= fifo_out[EntW-3:0];
+      skip_pend_q[load_idx] <= '0;
+    end
+  end
 
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
-      run_q    <= 1'b0;
-      mul_q    <= 1'b0;
-      ovalid_q <= 1'b0;
-      busy_q   <= 1'b0;
-      rays_q   <= '0;
+      mul_q <= 1'b0;
+    end else if (mul_pick && pick_m != '0) begin
+      mul_q <= 1'b1;
+    end else if (mul_done) begin
+      mul_q <= 1'b0;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (mul_pick) begin
+      mul_slot_q <= pick_idx;
+      mshift_q   <= pick_m;
+      mstep_q    <= step_q[pick_idx];
+      macc_q     <= '0;
+      mcnt_q     <= CntW'(P);
+    end else if (mul_q) begin
+      for (int a = 0; a < 3; a++) begin
+        macc_q[a*PX +: PX] <= (macc_q[a*PX +: PX] << 1) +
+                              (mshift_q[P-1] ? mstep_q[a*PX +: PX] : '0);
+      end
+      mshift_q <= mshift_q << 1;
+      mcnt_q   <= mcnt_q - CntW'(1);
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      ovalid_q       <= 1'b0;
+      busy_q         <= 1'b0;
+      rays_q         <= '0;
+      rr_q           <= '0;
+      flast_loaded_q <= 1'b0;
     end else begin
+      // The frame ends when its last ray has been loaded, every slot is done and the output
+      // register's beat is taken.
       if (start_i && !busy_q) begin
-        busy_q <= 1'b1;
-        rays_q <= '0;
-      end else if (ovalid_q && smp_ready_i && oflast_q) begin
-        busy_q <= 1'b0;
+        busy_q         <= 1'b1;
+        rays_q         <= '0;
+        flast_loaded_q <= 1'b0;
+      end else begin
+        if (ovalid_q && smp_ready_i && flast_loaded_q && run_q == '0) busy_q <= 1'b0;
+        if (load_ray && fifo_out[EntW-1]) flast_loaded_q <= 1'b1;
       end
-      if (slot) ovalid_q <= issue;
-      if (issue && first_q) rays_q <= rays_q + 32'd1;
-      if (load_ray) begin
-        run_q <= 1'b1;
-      end else if (issue_last) begin
-        run_q <= 1'b0;
-      end
-      if (skip_start || pend_start) begin
-        mul_q <= 1'b1;
-      end else if (mul_q && mcnt_q == CntW'(1)) begin
-        mul_q <= 1'b0;
-      end
+      if (out_free) ovalid_q <= any_grant;
+      if (issue && first_q[grant_idx]) rays_q <= rays_q + 32'd1;
+      if (issue) rr_q <= grant_idx;
     end
   end
 
   always_ff @(posedge clk_i) begin
     if (issue) begin
-      odata_q  <= {ray_q, empty_q, issue_last, first_q, p_q};
-      oflast_q <= issue_last && flast_q;
-    end
-    if (load_ray) begin
-      {flast_q, empty_q, ray_q, rem_q, step_q, p_q} <= fifo_out;
-      first_q     <= 1'b1;
-      stop_pend_q <= 1'b0;
-      skip_pend_q <= '0;
-    end else begin
-      if (stop_hit) stop_pend_q <= 1'b1;
-      if (issue && !issue_last) begin
-        first_q <= 1'b0;
-        rem_q   <= rem_q - P'(1);
-        for (int a = 0; a < 3; a++) p_q[a*PX +: PX] <= p_q[a*PX +: PX] + step_q[a*PX +: PX];
-      end
-      if (skip_start) begin
-        rem_q    <= rem_q - skip_m;
-        mshift_q <= skip_m;
-        macc_q   <= '0;
-        mcnt_q   <= CntW'(P);
-      end else if (mul_q) begin
-        if (skip_hit) skip_pend_q <= pend_sum;
-        for (int a = 0; a < 3; a++) begin
-          macc_q[a*PX +: PX] <= (macc_q[a*PX +: PX] << 1) +
-                                (mshift_q[P-1] ? step_q[a*PX +: PX] : '0);
-        end
-        mshift_q <= mshift_q << 1;
-        mcnt_q   <= mcnt_q - CntW'(1);
-        if (mcnt_q == CntW'(1)) begin
-          // The last product bit: p += m·step (the sum of this cycle's accumulator update).
-          for (int a = 0; a < 3; a++) begin
-            p_q[a*PX +: PX] <= p_q[a*PX +: PX] + (macc_q[a*PX +: PX] << 1) +
-                               (mshift_q[P-1] ? step_q[a*PX +: PX] : '0);
-          end
-        end
-      end else if (pend_start) begin
-        rem_q       <= rem_q - pend_m;
-        mshift_q    <= pend_m;
-        macc_q      <= '0;
-        mcnt_q      <= CntW'(P);
-        skip_pend_q <= '0;
-      end else begin
-        skip_pend_q <= '0;
-      end
+      odata_q <= {RayBits'({pix_q[grant_idx], SlotW'(grant_idx)} >> (SlotW - SlotBits)),
+                  empty_q[grant_idx], issue_last, first_q[grant_idx], p_q[grant_idx]};
     end
   end
 

@@ -13,15 +13,23 @@
 //   address). A write of REG_CONTROL bit 0 starts a frame; a write of REG_TABLE_WRITE's low word
 //   writes REG_TABLE_DATA into entry [23:0] of table [27:24]. While busy, writes other than to
 //   REG_CONTROL are ignored and set the sticky STATUS_WRITE_WHILE_BUSY (cleared by a start); a
-//   start with WIDTH or HEIGHT 0 is refused and sets STATUS_BAD_START (until the next start).
-//   pix_data_o, LSB first: index[26] (py * width + px), rgb[24] (r, g, b), terminated.
+//   start with WIDTH or HEIGHT 0, or RAY_SLOTS outside 1..RaySlots, is refused and sets
+//   STATUS_BAD_START (until the next start).
+//   pix_data_o, LSB first: index[26] (py * width + px), rgb[24] (r, g, b), terminated; the
+//   pixels in the order their rays end (raster order with one ray in flight).
+// Ray queueing (docs/interfaces.md §8.10): up to RAY_SLOTS rays in flight, their samples
+// interleaved; ctl's ray field is {pixel index, slot}, the units with per-ray state keep it
+// per slot.
 // Stop: compositing's ERT pulse goes straight back to the caster, which ends that ray; the
 // ray's samples still in the pipeline are dropped by compositing (REG_DISCARDED).
 `default_nettype none
 
 module dmvr_rpu #(
-  parameter  int unsigned RayBits   = 8,   // ray sequence number: > the beats in flight
+  parameter  int unsigned RaySlots  = dmvr_rpu_pkg::RAY_SLOTS_MAX,  // rays in flight at most
   parameter  int unsigned TagBits   = 4,   // memory tags = reorder-buffer slots
+  // ctl's `ray`: the slot in the low bits, the pixel index (26 bits) above (§8.10).
+  localparam int unsigned SlotBits  = $clog2(RaySlots),
+  localparam int unsigned RayBits   = 26 + SlotBits,
   localparam int unsigned F   = dmvr_fixed_pkg::POS_FRAC,
   localparam int unsigned P   = dmvr_fixed_pkg::POS_INT + F,
   localparam int unsigned PX  = dmvr_fixed_pkg::DIM_BITS + F,
@@ -73,7 +81,7 @@ module dmvr_rpu #(
   localparam int unsigned IntWidth  = (D + W) + GradW + CtlWidth;
   localparam int unsigned ClsWidth  = RgbaW + GradW + CtlWidth;
   localparam int unsigned ShdWidth  = 3 * (C + 1) + (A + 1) + CtlWidth;
-  localparam int unsigned CpxWidth  = 3 * 8 + 1;  // dmvr_composite's pixel beat
+  localparam int unsigned CpxWidth  = 3 * 8 + 1 + RayBits;  // dmvr_composite's pixel beat
 
   // ---- register file ----
   // Each frame register keeps the bits its unit takes (reads give those, zero above; 0 after a
@@ -103,6 +111,7 @@ module dmvr_rpu #(
       stored_bits = RgbaW;
     end
     if (r == dmvr_rpu_pkg::REG_TABLE_DATA) stored_bits = TableW;
+    if (r == dmvr_rpu_pkg::REG_RAY_SLOTS) stored_bits = 32;  // checked whole at the start
   endfunction
 
   logic [63:0] regs_q [dmvr_rpu_pkg::REG_CYCLES];  // zero above each register's bits
@@ -119,11 +128,13 @@ module dmvr_rpu #(
 
   assign reg_index = reg_addr_i[RAB-1:1];
   assign reg_number = 32'(reg_index);  // for comparisons with the package's int constants
-  // A start needs a picture: with WIDTH or HEIGHT 0 it is refused (dmvr_rpu_pkg::STATUS_BAD_START).
+  // A start needs a picture and 1..RaySlots ray slots: else it is refused
+  // (dmvr_rpu_pkg::STATUS_BAD_START).
   logic start_write;
   assign start_write = reg_we_i && reg_number == dmvr_rpu_pkg::REG_CONTROL &&
                        !reg_addr_i[0] && reg_wdata_i[0] && !busy_q;
-  assign start = start_write && width != '0 && height != '0;
+  assign start = start_write && width != '0 && height != '0 && ray_slots != '0 &&
+                 ray_slots <= 32'(RaySlots);
   assign table_write = reg_we_i && !busy_q && !reg_addr_i[0] &&
                        reg_number == dmvr_rpu_pkg::REG_TABLE_WRITE;
   assign table_index = reg_wdata_i[23:0];
@@ -150,6 +161,7 @@ module dmvr_rpu #(
 
   // Frame registers as the units take them.
   logic [12:0] width, height;
+  logic [31:0] ray_slots;
   logic [3*(NB+1)-1:0] vol_dim;
   logic [3*P-1:0] org_00, org_du, org_dv;
   logic [3*DW-1:0] dir_00, dir_du, dir_dv;
@@ -162,6 +174,7 @@ module dmvr_rpu #(
 
   assign width  = regs_q[dmvr_rpu_pkg::REG_WIDTH][12:0];
   assign height = regs_q[dmvr_rpu_pkg::REG_HEIGHT][12:0];
+  assign ray_slots = regs_q[dmvr_rpu_pkg::REG_RAY_SLOTS][31:0];
   for (genvar a = 0; a < 3; a++) begin : g_axis_regs
     assign vol_dim[a * (NB + 1) +: NB + 1]   = regs_q[dmvr_rpu_pkg::REG_VOL_DIM + a][NB:0];
     assign org_00[a * P +: P]                = regs_q[dmvr_rpu_pkg::REG_ORG_00 + a][P-1:0];
@@ -200,7 +213,9 @@ module dmvr_rpu #(
   logic                 shd_valid, shd_ready;
   logic [ShdWidth-1:0]  shd_data;
   logic                 cpx_valid, cpx_ready;
-  logic [CpxWidth-1:0]  cpx_data;
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [CpxWidth-1:0]  cpx_data;  // its ray's slot bits: frame out takes the pixel index
+  /* verilator lint_on UNUSEDSIGNAL */
   logic                 stop;
   logic [RayBits-1:0]   stop_ray;
   /* verilator lint_off UNUSEDSIGNAL */
@@ -215,7 +230,8 @@ module dmvr_rpu #(
   /* verilator lint_on UNUSEDSIGNAL */
 
   dmvr_ray_caster #(
-    .RayBits(RayBits)
+    .RayBits (RayBits),
+    .RaySlots(RaySlots)
   ) u_ray_caster (
     .clk_i       (clk_i),
     .rst_i       (rst_i),
@@ -229,6 +245,7 @@ module dmvr_rpu #(
     .dir_du_i    (dir_du),
     .dir_dv_i    (dir_dv),
     .step_scale_i(step_scale),
+    .ray_slots_i (ray_slots[$clog2(RaySlots + 1)-1:0]),
     .seed_we_i   (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SEED)),
     .seed_addr_i (table_index[$clog2(3 << (S - 2))-1:0]),
     .seed_data_i (table_data[R:0]),
@@ -284,6 +301,7 @@ module dmvr_rpu #(
   dmvr_mip #(
     .PassWidth(GradW),
     .RayBits  (RayBits),
+    .RaySlots (RaySlots),
     .CountBits(CountBits)
   ) u_mip (
     .clk_i      (clk_i),
@@ -299,7 +317,8 @@ module dmvr_rpu #(
   );
 
   dmvr_classify #(
-    .RayBits(RayBits)
+    .RayBits (RayBits),
+    .RaySlots(RaySlots)
   ) u_classify (
     .clk_i           (clk_i),
     .rst_i           (rst_i),
@@ -358,7 +377,8 @@ module dmvr_rpu #(
 
   dmvr_composite #(
     .CountBits(CountBits),
-    .RayBits  (RayBits)
+    .RayBits  (RayBits),
+    .RaySlots (RaySlots)
   ) u_composite (
     .clk_i        (clk_i),
     .rst_i        (rst_i),
@@ -376,8 +396,8 @@ module dmvr_rpu #(
     .samples_o    (composited)
   );
 
-  // ---- frame out: pixels come in raster order, one per ray ----
-  logic [25:0] pixel_index_q, frame_pixels_q;
+  // ---- frame out: one pixel per ray, the rays' pixels in the order they end ----
+  logic [25:0] pixels_out_q, frame_pixels_q;
   logic        pix_fire;
   logic [CountBits-1:0] terminated_q, cycles_q;
   logic [25:0] issued_q;  // rays whose samples have all been issued
@@ -386,7 +406,7 @@ module dmvr_rpu #(
 
   assign pix_valid_o = cpx_valid;
   assign cpx_ready   = pix_ready_i;
-  assign pix_data_o  = {cpx_data, pixel_index_q};
+  assign pix_data_o  = {cpx_data[24:0], cpx_data[25 + SlotBits +: 26]};
   assign pix_fire    = pix_valid_o & pix_ready_i;
 
   always_ff @(posedge clk_i) begin
@@ -394,7 +414,7 @@ module dmvr_rpu #(
       busy_q             <= 1'b0;
       write_while_busy_q <= 1'b0;
       bad_start_q        <= 1'b0;
-      pixel_index_q      <= '0;
+      pixels_out_q      <= '0;
       terminated_q       <= '0;
       cycles_q           <= '0;
       issued_q           <= '0;
@@ -403,7 +423,7 @@ module dmvr_rpu #(
       if (start) begin
         busy_q             <= 1'b1;
         write_while_busy_q <= 1'b0;
-        pixel_index_q      <= '0;
+        pixels_out_q      <= '0;
         terminated_q       <= '0;
         cycles_q           <= '0;
         issued_q           <= '0;
@@ -420,9 +440,9 @@ module dmvr_rpu #(
           issued_q <= issued_q + 26'(1);
         end
         if (pix_fire) begin
-          pixel_index_q <= pixel_index_q + 26'(1);
-          terminated_q  <= terminated_q + CountBits'(cpx_data[CpxWidth-1]);
-          if (pixel_index_q + 26'(1) == frame_pixels_q) busy_q <= 1'b0;
+          pixels_out_q <= pixels_out_q + 26'(1);
+          terminated_q  <= terminated_q + CountBits'(cpx_data[24]);
+          if (pixels_out_q + 26'(1) == frame_pixels_q) busy_q <= 1'b0;
         end
       end
     end
@@ -480,7 +500,7 @@ module dmvr_rpu #(
       dmvr_rpu_pkg::REG_RAYS:       read_value = 64'(rays);
       dmvr_rpu_pkg::REG_TERMINATED: read_value = 64'(terminated_q);
       dmvr_rpu_pkg::REG_DISCARDED:  read_value = 64'(frame_discarded);
-      dmvr_rpu_pkg::REG_PIXELS:     read_value = 64'(pixel_index_q);
+      dmvr_rpu_pkg::REG_PIXELS:     read_value = 64'(pixels_out_q);
       dmvr_rpu_pkg::REG_ISSUED:     read_value = 64'(issued_q);
       default: begin
         if (reg_number >= Stalls && reg_number < Stalls + Streams) begin

@@ -2,14 +2,16 @@
 //   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json] [RTL]
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
-//   RTL options (--model rtl only): --memory ideal|sdram, --memory-latency N, --memory-reorder
-//                (ideal), --organisation cubic8|dimm4|linear, --cas-latency 2|3,
+//   RTL options (--model rtl only): --ray-slots N, --memory ideal|sdram, --memory-latency N,
+//                --memory-reorder (ideal), --organisation cubic8|dimm4|cubic64|linear,
+//                --cas-latency 2|3,
 //                --bank-map linear|xy, --address-fifo N, --back-door, --word-cache (sdram),
 //                --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
 //   dmvr sweep SCENE --set KEY=V1,V2,... [--set ...]... [--csv OUT.csv] [--plot OUT.svg]
 //              [--markdown OUT.md]                                           (sweep.h)
-//   dmvr synth rpu [--family xcv|xc7] [--config NAME] [--json OUT.json]     (synth.h)
+//   dmvr synth rpu [--family xcv|xc7] [--config NAME] [--ray-slots R] [--json OUT.json]
+//                                                                            (synth.h)
 // Bad input of any kind is one "dmvr: error: ..." line and exit status 1, before any output
 // file is written; usage errors exit with CLI11's status and message.
 #include <unistd.h>
@@ -123,6 +125,7 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
             {"terminated_rays", s.terminated_rays}};
   if (s.hardware) {
     const dmvr::HardwareStats& h = *s.hardware;
+    j["ray_slots"] = h.ray_slots;
     j["cycles"] = h.cycles;
     j["samples_per_clock"] = h.cycles ? static_cast<double>(s.samples) / h.cycles : 0.0;
     j["frames_per_second_at_100mhz"] = h.cycles ? 1e8 / static_cast<double>(h.cycles) : 0.0;
@@ -143,10 +146,12 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
 struct RtlArgs {
   std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
   unsigned memory_latency = 8, cas_latency = 2;
+  unsigned ray_slots = dmvr::rpu::RtlOptions{}.ray_slots;
   unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
   bool memory_reorder = false, back_door = false, word_cache = false;
   std::uint64_t seed = 1;
   std::string trace, trace_window, trace_pixel;
+  CLI::Option* ray_slots_option = nullptr;
   CLI::Option* latency_option = nullptr;
   CLI::Option* cas_option = nullptr;
   CLI::Option* organisation_option = nullptr;
@@ -157,6 +162,12 @@ struct RtlArgs {
 };
 
 void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
+  args.ray_slots_option =
+      cmd->add_option("--ray-slots", args.ray_slots,
+                      "rtl: rays in flight, their samples interleaved (RAY_SLOTS, 1 to " +
+                          std::to_string(dmvr::rpu::RAY_SLOTS_MAX) + "; default " +
+                          std::to_string(args.ray_slots) + ")")
+          ->check(CLI::Range(1u, dmvr::rpu::RAY_SLOTS_MAX));
   cmd->add_option("--memory", args.memory,
                   "rtl: ideal (default) or sdram (dmvr_voxel_memory on simulated SDRAMs)")
       ->check(CLI::IsMember({"ideal", "sdram"}));
@@ -219,7 +230,7 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                                   bool rtl_runs) {
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
                      !args.trace_pixel.empty() || args.memory_reorder ||
-                     args.latency_option->count() > 0;
+                     args.latency_option->count() > 0 || args.ray_slots_option->count() > 0;
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
                            args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
@@ -227,8 +238,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                            args.word_cache_option->count() > 0;
   if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
     throw dmvr::Error(
-        "--memory*, --organisation, --cas-latency, --bank-map, --address-fifo, --back-door, "
-        "--word-cache and --trace* need the rtl model");
+        "--ray-slots, --memory*, --organisation, --cas-latency, --bank-map, --address-fifo, "
+        "--back-door, --word-cache and --trace* need the rtl model");
   if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
     throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
   if (args.memory == "ideal" && sdram_given)
@@ -242,6 +253,7 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   dmvr::rpu::RtlOptions o;
   o.config = config;
   o.sdram = args.memory == "sdram";
+  o.ray_slots = args.ray_slots;
   o.memory_latency = args.memory_latency;
   o.memory_reorder = args.memory_reorder;
   o.cas_latency = args.cas_latency;
@@ -398,6 +410,10 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--family", synth.family, "Xilinx family: xcv (Virtex-E) or xc7");
   synth_cmd->add_option("--config", synth.config,
                         "fixed-point configuration (hdl/configs/NAME.json)");
+  synth_cmd->add_option("--ray-slots", synth.ray_slots,
+                        "dmvr_rpu's RaySlots, a power of 2 (default " +
+                            std::to_string(dmvr::rpu::RAY_SLOTS_MAX) + ")")
+      ->check(CLI::IsMember({1u, 2u, 4u, 8u, 16u, 32u}));
   synth_cmd->add_option("--json", synth.json_out, "write the table (JSON)");
 
   CLI11_PARSE(app, argc, argv);

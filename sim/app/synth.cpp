@@ -100,8 +100,12 @@ int run_synth(const SynthArgs& args) {
   const fs::path stat = dir / "stat.json";
   {
     std::ofstream ys(dir / "synth.ys");
-    ys << "read_verilog -sv " << sources << "\n"
-       << "hierarchy -check -top dmvr_rpu\n"
+    ys << "read_verilog -sv " << sources << "\n";
+    // chparam derives a $paramod top (`hierarchy -chparam` hits an assertion of Yosys 0.23
+    // here); the rename gives it its name back for the report.
+    if (args.ray_slots) ys << "chparam -set RaySlots " << args.ray_slots << " dmvr_rpu\n";
+    ys << "hierarchy -check -top dmvr_rpu\n"
+       << (args.ray_slots ? "rename -top dmvr_rpu\n" : "")
        << "synth_xilinx -family " << args.family << " -top dmvr_rpu -noiopad -noclkbuf\n"
        << "check -assert\n"
        << "tee -q -o " << stat.string() << " stat -json\n";
@@ -159,8 +163,10 @@ int run_synth(const SynthArgs& args) {
 
   const bool xcv = args.family == "xcv";
   const char* bram_name = xcv ? "RAMB4" : "RAMB18";
-  std::printf("dmvr_rpu, configuration %s, Yosys 0.23 synth_xilinx -family %s\n",
-              args.config.c_str(), args.family.c_str());
+  std::printf("dmvr_rpu, configuration %s, RaySlots %s, Yosys 0.23 synth_xilinx -family %s\n",
+              args.config.c_str(),
+              args.ray_slots ? std::to_string(args.ray_slots).c_str() : "default",
+              args.family.c_str());
   std::printf("%-32s %9s %9s %9s %8s %6s\n", "unit", xcv ? "LUT4" : "LUT", "LUT RAM", "FF",
               bram_name, xcv ? "MULT" : "DSP48");
   json rows = json::array();
@@ -173,6 +179,7 @@ int run_synth(const SynthArgs& args) {
   for (const auto& [name, r] : units) row(name, r);
   row("total", all);
   json out = {{"family", args.family}, {"config", args.config}, {"units", rows}};
+  if (args.ray_slots) out["ray_slots"] = args.ray_slots;
   if (xcv) {
     // XCV2000E: 38,400 LUT4 and 160 RAMB4 (4 Kbit) block RAMs; LUTs as RAM count too.
     const bool fits = all.luts + all.lut_ram <= 38400 && all.bram <= 160;

@@ -1,7 +1,7 @@
 // The verilated dmvr_rpu (`rtl`) against the fixed model on every example scene, in every
 // configuration verilated into the build (DMVR_RTL_CONFIGS), with the ideal memory in order
-// and reordering: every pixel and the architectural counts (rays, samples, terminated rays)
-// identical. Then the dmvr program's rtl options as a user runs them: --stats, compare, a
+// and reordering and with 1, 3 and 32 rays in flight: every pixel and the architectural counts
+// (rays, samples, terminated rays) identical. Then the dmvr program's rtl options as a user runs them: --stats, compare, a
 // one-pixel trace, and bad rtl options.
 #include <gtest/gtest.h>
 
@@ -60,25 +60,32 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
     for (const fs::path& scene_file : example_scenes()) {
       const auto [scene, volume, fixed] = reference(scene_file, formats);
       for (const bool reorder : {false, true}) {
-        SCOPED_TRACE(scene_file.stem().string() + " / " + config +
-                     (reorder ? " / reordering memory" : " / in-order memory"));
-        dmvr::rpu::RtlOptions options;
-        options.config = config;
-        options.memory_reorder = reorder;
-        options.memory_latency = reorder ? 12 : 3;
-        const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
-        ASSERT_TRUE(rtl.stats.hardware.has_value());
-        const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-        std::printf("%-28s %-7s %-8s cycles %8llu  samples %7llu  %.3f samples/clock\n",
-                    scene_file.stem().c_str(), config.c_str(), reorder ? "reorder" : "in-order",
-                    static_cast<unsigned long long>(hw.cycles),
-                    static_cast<unsigned long long>(rtl.stats.samples),
-                    double(rtl.stats.samples) / double(hw.cycles));
-        EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
-        EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
-        EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
-        EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
-        EXPECT_GT(hw.cycles, rtl.stats.rays);
+        for (const unsigned ray_slots : {1u, 3u, dmvr::rpu::RAY_SLOTS_MAX}) {
+          SCOPED_TRACE(scene_file.stem().string() + " / " + config +
+                       (reorder ? " / reordering memory / " : " / in-order memory / ") +
+                       std::to_string(ray_slots) + " ray slots");
+          dmvr::rpu::RtlOptions options;
+          options.config = config;
+          options.memory_reorder = reorder;
+          options.memory_latency = reorder ? 12 : 3;
+          options.ray_slots = ray_slots;
+          const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+          ASSERT_TRUE(rtl.stats.hardware.has_value());
+          const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+          std::printf("%-28s %-7s %-8s R %2u cycles %8llu  samples %7llu  %.3f samples/clock  "
+                      "%llu discarded\n",
+                      scene_file.stem().c_str(), config.c_str(), reorder ? "reorder" : "in-order",
+                      ray_slots, static_cast<unsigned long long>(hw.cycles),
+                      static_cast<unsigned long long>(rtl.stats.samples),
+                      double(rtl.stats.samples) / double(hw.cycles),
+                      static_cast<unsigned long long>(hw.discarded_samples));
+          EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+          EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+          EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+          EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+          EXPECT_EQ(hw.ray_slots, ray_slots);
+          EXPECT_GT(hw.cycles, rtl.stats.rays);
+        }
       }
     }
   }
@@ -86,10 +93,10 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 
 // The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs) changes time, never results:
 // every example scene equal to the fixed model in both configurations and every organisation in
-// RTL (each once with CAS latency 2, the linear bank map, full address FIFOs and the volume
-// downloaded through the write port, once with 3, the xy map, but for the linear baseline,
-// which has none, FIFOs of one word, the word caches and the volume loaded by the back door),
-// with every SDRAM rule checked on the way.
+// RTL (each once with CAS latency 2, the linear bank map, full address FIFOs, one ray in flight
+// and the volume downloaded through the write port, once with 3, the xy map, but for the linear
+// baseline, which has none, FIFOs of one word, the word caches, 8 rays in flight and the volume
+// loaded by the back door), with every SDRAM rule checked on the way.
 // One test per organisation, so that ctest runs them side by side (cubic64 takes longest).
 class RtlSdram : public testing::TestWithParam<dmvr::MemoryOrganisation> {};
 
@@ -112,6 +119,7 @@ TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
       options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
       options.word_cache = second;
       options.back_door = second;
+      options.ray_slots = second ? 8 : 1;
       const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
       ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
       const dmvr::HardwareStats& hw = *rtl.stats.hardware;
@@ -140,6 +148,32 @@ TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
                                                                                     : 8u);
       EXPECT_GT(reads, 0u);
     }
+  }
+}
+
+// Ray queueing hides the early-ray-termination loop: with more rays in flight fewer samples
+// are issued after their ray's stop and the frame takes fewer cycles (the perspective neghip
+// scene, whose opaque surface stops most rays, on the ideal memory).
+TEST(RtlRender, MoreRaysInFlightDiscardLess) {
+  const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file("default"));
+  const auto [scene, volume, fixed] =
+      reference(fs::path(DMVR_ASSETS) / "scenes" / "volume_neghip_persp.json", formats);
+  ASSERT_GT(fixed.stats.terminated_rays, 100u);
+  std::uint64_t discarded = 0, cycles = 0;
+  for (const unsigned ray_slots : {1u, 4u, dmvr::rpu::RAY_SLOTS_MAX}) {
+    dmvr::rpu::RtlOptions options;
+    options.ray_slots = ray_slots;
+    const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+    const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+    std::printf("R %2u: %llu cycles, %llu samples discarded\n", ray_slots,
+                static_cast<unsigned long long>(hw.cycles),
+                static_cast<unsigned long long>(hw.discarded_samples));
+    if (ray_slots > 1) {
+      EXPECT_LT(hw.discarded_samples, discarded) << ray_slots << " ray slots";
+      EXPECT_LT(hw.cycles, cycles) << ray_slots << " ray slots";
+    }
+    discarded = hw.discarded_samples;
+    cycles = hw.cycles;
   }
 }
 
@@ -296,6 +330,7 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
        "expected two non-negative integers"},
       {"render " + scene + " --model rtl --config wide -o " + out, "not verilated"},
       {"render " + scene + " --model fixed --memory sdram -o " + out, "need the rtl model"},
+      {"render " + scene + " --model fixed --ray-slots 4 -o " + out, "need the rtl model"},
       {"render " + scene + " --model rtl --memory sdram --memory-reorder -o " + out,
        "are for --memory ideal"},
       {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
@@ -322,7 +357,9 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
         "render " + scene + " --model rtl --memory sdram --bank-map zz -o " + out,
         "render " + scene + " --model rtl --memory sdram --organisation cubic16 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 0 -o " + out,
-        "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out}) {
+        "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out,
+        "render " + scene + " --model rtl --ray-slots 0 -o " + out,
+        "render " + scene + " --model rtl --ray-slots 33 -o " + out}) {
     SCOPED_TRACE(args);
     const auto r = dmvr::test::run(args);
     EXPECT_NE(r.status, 0) << r.output;
@@ -361,6 +398,39 @@ TEST_F(MemoryStudy, TinyRunWritesTablesAndResumes) {
   const auto bad = dmvr::test::run_command(cmd + ",cubic9");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.output.find("unknown memory 'cubic9'"), std::string::npos) << bad.output;
+}
+
+// The chapter 6 study script on a tiny run: one volume, the ideal memory, R = 1 and 4 at one
+// view and R = 4 at two, no synthesis; its table and chart appear, every point is a CSV row,
+// R = 4's images are R = 1's, and a second run renders nothing.
+class RayStudy : public dmvr::test::TempDirTest {};
+
+TEST_F(RayStudy, TinyRunWritesTablesAndResumes) {
+  const std::string cmd = "DMVR_BIN=" DMVR_BIN " DMVR_DATA=" DMVR_SHARED_DATA
+                          " python3 " DMVR_SCRIPTS "/ray-study --out " + dir_.string() +
+                          " --size 10 --views 2 --few-views 1 --volumes neghip --memories ideal"
+                          " --rays 1,4 --full-rays 4 --no-synth";
+  const auto first = dmvr::test::run_command(cmd);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("3 points, 0 already"), std::string::npos) << first.output;
+  std::ifstream csv(dir_ / "ray-study" / "results.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].rfind("volume,view,memory,ray_slots,cycles,", 0), 0u) << lines[0];
+  std::ifstream md(dir_ / "ray-study.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("| 4 | 2 |"), std::string::npos) << text;  // R = 4 over both views
+  EXPECT_NE(text.find("| yes |"), std::string::npos) << text;
+  EXPECT_EQ(text.find("**no**"), std::string::npos) << "an image differs from R = 1's";
+  EXPECT_TRUE(fs::exists(dir_ / "ray-study" / "speed.svg"));
+
+  const auto again = dmvr::test::run_command(cmd);
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("3 points, 3 already"), std::string::npos) << again.output;
+  const auto bad = dmvr::test::run_command(cmd + " --rays 0");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("rays in flight must be 1..32"), std::string::npos) << bad.output;
 }
 
 }  // namespace

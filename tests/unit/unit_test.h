@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <tuple>
@@ -82,6 +83,33 @@ inline void expect_full_throughput(const dmvr::sim::StreamLog& log, unsigned bea
   expect_gapless(log.in_at, "input");
   expect_gapless(log.out_at, "output");
   EXPECT_EQ(log.in_stalls, 0u);
+}
+
+// Ray queueing (docs/interfaces.md §8.10): the beats of rays, ray r in slot slot_of(r) of
+// `slots`, interleaved beat by beat in random order (often twice the same slot in a row), each
+// slot's beats in the order of its rays. One slot gives the rays back to back.
+template <class Beat, class SlotOf>
+std::vector<Beat> interleave_slots(const std::vector<std::vector<Beat>>& rays, unsigned slots,
+                                   SlotOf slot_of, dmvr::sim::Rng& rng) {
+  std::vector<std::deque<Beat>> queued(slots);
+  for (std::size_t r = 0; r < rays.size(); ++r) {
+    std::deque<Beat>& queue = queued.at(slot_of(r));
+    queue.insert(queue.end(), rays[r].begin(), rays[r].end());
+  }
+  std::vector<Beat> beats;
+  unsigned slot = 0;
+  while (true) {
+    std::vector<unsigned> waiting;
+    for (unsigned s = 0; s < slots; ++s) {
+      if (!queued[s].empty()) waiting.push_back(s);
+    }
+    if (waiting.empty()) return beats;
+    if (queued[slot].empty() || !rng.percent(30)) {
+      slot = waiting[rng.below(static_cast<std::uint32_t>(waiting.size()))];
+    }
+    beats.push_back(queued[slot].front());
+    queued[slot].pop_front();
+  }
 }
 
 }  // namespace dmvr::unit

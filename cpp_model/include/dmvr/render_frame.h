@@ -38,6 +38,7 @@ struct MemoryStats {
   std::vector<MemoryUnitStats> memories;
 };
 struct HardwareStats {
+  unsigned ray_slots = 1;          // rays in flight at most
   uint64_t cycles = 0;
   uint64_t discarded_samples = 0;  // issued after early ray termination, dropped
   std::vector<StreamCycles> streams;

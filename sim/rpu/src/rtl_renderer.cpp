@@ -1,5 +1,6 @@
 #include "dmvr/rpu/rtl_renderer.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -40,9 +41,12 @@ constexpr std::uint64_t kWatchdogCycles = 100000;
 constexpr std::array<const char*, STREAMS> kStreamNames = {
     "sample", "mem_req", "voxels", "interp", "reduced", "classified", "shaded", "pixel"};
 
-// When the caster started a pixel's ray and when its pixel came out (for --trace-pixel).
+// When the caster started a pixel's ray (at the latest) and when its pixel came out (for
+// --trace-pixel). Rays enter slots in raster order, so when ray p enters one, every ray before
+// p - (slots - 1) has been issued (REG_ISSUED).
 struct PixelWindow {
   std::uint64_t pixel = 0;
+  std::uint64_t issued_by_start = 0;  // REG_ISSUED once the ray may have started
   std::optional<std::uint64_t> start, end;
 };
 
@@ -84,6 +88,7 @@ class RpuSession {
     sim_->reg_addr_i = 2 * REG_ISSUED;  // read back every cycle, one cycle late
     sim_->pix_ready_i = 1;
     std::uint64_t seen = 0;
+    std::vector<bool> done(pixels, false);
     while (sim_->busy_o) {
       sim_->req_ready_i = memory.req_ready();
       sim_->rsp_valid_i = memory.rsp_valid();
@@ -92,10 +97,15 @@ class RpuSession {
       const bool req_fire = sim_->req_valid_o && memory.req_ready();
       const bool rsp_fire = memory.rsp_valid() && sim_->rsp_ready_o;
       const sim::MemRequest request = sim::unpack_mem_req(sim_->req_data_o, kTagBits, dim_bits);
-      if (window && !window->start && sim_->reg_rdata_o >= window->pixel) {
+      if (window && !window->start && sim_->reg_rdata_o >= window->issued_by_start) {
         window->start = sim_.cycle() - 1;
       }
-      if (sim_->pix_valid_o) take_pixel(seen++, pixels, regs.width, image, progress, window);
+      if (sim_->pix_valid_o) {
+        take_pixel(done, regs.width, image, window);
+        const std::uint64_t width = static_cast<std::uint64_t>(regs.width);
+        ++seen;
+        if (progress && seen % width == 0) progress(static_cast<int>(seen / width), regs.height);
+      }
       memory.step(req_fire, request.tag, request.base, rsp_fire);
       watchdog.cycle(sim_.cycle(), req_fire || rsp_fire || sim_->pix_valid_o);
       sim_.rising_edge();
@@ -124,22 +134,22 @@ class RpuSession {
     return sim_->reg_rdata_o;
   }
 
-  // pix_data_o: index [26], rgb [24], terminated.
-  void take_pixel(std::uint64_t seen, std::uint64_t pixels, int width, Image& image,
-                  const Progress& progress, PixelWindow* window) {
+  // pix_data_o: index [26], rgb [24], terminated. Pixels come in the order their rays end;
+  // each exactly once.
+  void take_pixel(std::vector<bool>& done, int width, Image& image, PixelWindow* window) {
     const std::uint64_t data = sim_->pix_data_o;
     const std::uint64_t index = data & ((1u << 26) - 1);
-    if (index != seen || index >= pixels) {
+    if (index >= done.size() || done[index]) {
       sim::fail(sim_.name(), sim_.cycle(),
-                "frame out: pixel index " + std::to_string(index) + ", expected " +
-                    std::to_string(seen) + " (raster order)");
+                "frame out: pixel index " + std::to_string(index) +
+                    (index >= done.size() ? " outside the frame" : " a second time"));
     }
+    done[index] = true;
     const int x = static_cast<int>(index % static_cast<std::uint64_t>(width));
     const int y = static_cast<int>(index / static_cast<std::uint64_t>(width));
     std::uint8_t* px = image.pixel(x, y);
     for (int i = 0; i < 3; ++i) px[i] = static_cast<std::uint8_t>(data >> (26 + 8 * i));
     if (window && index == window->pixel) window->end = sim_.cycle() + 1;
-    if (progress && x == width - 1) progress(y + 1, image.height);
   }
 
   sim::Clocked<V> sim_;
@@ -231,7 +241,7 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
                 "sim/rpu/include/dmvr/rpu/registers.h differs from hdl/pkg/dmvr_rpu_pkg.sv");
   const std::string name = "dmvr_rpu[" + options.config + "]";
   sim::require_formats(name, sim::package_formats<FixedPkg>(), regs.formats);
-  const std::vector<RegisterWrite> program = frame_program(regs);
+  const std::vector<RegisterWrite> program = frame_program(regs, options.ray_slots);
 
   sim::TraceRequest trace;
   if (!options.trace_file.empty()) {
@@ -243,6 +253,8 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
       PixelWindow window;
       window.pixel = static_cast<std::uint64_t>(options.trace_pixel_y) * regs.width +
                      static_cast<std::uint64_t>(options.trace_pixel_x);
+      window.issued_by_start = window.pixel - std::min<std::uint64_t>(window.pixel,
+                                                                      options.ray_slots - 1);
       RpuSession<V> probe(name, options.seed, {});
       for (const RegisterWrite& w : program) probe.write(w.index, w.value);
       Image scratch(regs.width, regs.height);
@@ -272,6 +284,7 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
   s.samples = session.read(REG_SAMPLES);
   s.terminated_rays = session.read(REG_TERMINATED);
   HardwareStats hw;
+  hw.ray_slots = options.ray_slots;
   hw.cycles = session.read(REG_CYCLES);
   hw.discarded_samples = session.read(REG_DISCARDED);
   for (unsigned i = 0; i < STREAMS; ++i)
@@ -303,6 +316,10 @@ const std::vector<MemoryOrganisation>& rtl_organisations() {
 RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats& formats,
                         const RtlOptions& options, const Progress& progress) {
   if (options.memory_latency < 1) throw Error("rtl: the memory latency must be at least 1");
+  if (options.ray_slots < 1 || options.ray_slots > RAY_SLOTS_MAX) {
+    throw Error("rtl: " + std::to_string(options.ray_slots) + " rays in flight; 1 to " +
+                std::to_string(RAY_SLOTS_MAX));
+  }
   if (options.cas_latency != 2 && options.cas_latency != 3) {
     throw Error("rtl: CAS latency " + std::to_string(options.cas_latency) + "; 2 or 3");
   }

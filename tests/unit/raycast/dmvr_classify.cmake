@@ -27,13 +27,19 @@ foreach(config IN LISTS DMVR_CONFIGS)
   string(APPEND classify_points " X(${config}, ${classify_rays})")
 endforeach()
 
-set(classify_defs)
+# Ray queueing: 8 ray slots, the rays interleaved beat by beat.
+dmvr_verilate(dmvr_rtl_classify TOP dmvr_classify PREFIX Vdmvr_classify_slots TRACE
+  PARAMS RayBits=${classify_rays_default} RaySlots=8
+  SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${classify_rtl})
+string(APPEND classify_includes "#include \"Vdmvr_classify_slots.h\"\n")
+string(APPEND classify_includes "#include \"Vdmvr_classify_slots_dmvr_fixed_pkg.h\"\n")
+set(classify_defs DMVR_CLASSIFY_SLOTS_RAYS=${classify_rays_default})
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_classify TOP dmvr_classify PREFIX Vdmvr_classify_netlist
     NETLIST xc7 PARAMS RayBits=${classify_rays_default}
     SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${classify_rtl})
   string(APPEND classify_includes "#include \"Vdmvr_classify_netlist.h\"\n")
-  set(classify_defs DMVR_NETLIST DMVR_CLASSIFY_NETLIST_RAYS=${classify_rays_default})
+  list(APPEND classify_defs DMVR_NETLIST DMVR_CLASSIFY_NETLIST_RAYS=${classify_rays_default})
 endif()
 
 # The verilated points, for the test to instantiate: X(config, RayBits) per configuration.

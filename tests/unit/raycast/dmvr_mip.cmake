@@ -1,6 +1,7 @@
-# dmvr_mip (hdl/raycast/dmvr_mip.sv): verilated in the default and narrow configurations with a
-# small pass-through field (so a beat fits 64 bits), its Yosys xc7 netlist (default), the unit
-# test and synthesis for xc7 and xcv. Variables are prefixed mip_.
+# dmvr_mip (hdl/raycast/dmvr_mip.sv): verilated in the default and narrow configurations and
+# with 8 ray slots (default), each with a small pass-through field (so a beat fits 64 bits), its
+# Yosys xc7 netlist (default), the unit test and synthesis for xc7 and xcv. Variables are
+# prefixed mip_.
 set(mip_src hdl/common/dmvr_skid_buffer.sv hdl/raycast/dmvr_mip.sv)
 set(mip_pass 7)
 set(mip_includes "")
@@ -13,6 +14,10 @@ foreach(config IN ITEMS default narrow)
   string(APPEND mip_includes "#include \"Vdmvr_mip_${config}_dmvr_fixed_pkg.h\"\n")
   string(APPEND mip_models " X(${config}, Vdmvr_mip_${config})")
 endforeach()
+dmvr_verilate(dmvr_rtl_raycast TOP dmvr_mip PREFIX Vdmvr_mip_slots TRACE
+  PARAMS PassWidth=${mip_pass} RaySlots=8 SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${mip_src})
+string(APPEND mip_includes "#include \"Vdmvr_mip_slots.h\"\n")
+string(APPEND mip_includes "#include \"Vdmvr_mip_slots_dmvr_fixed_pkg.h\"\n")
 set(mip_defs DMVR_MIP_PASS=${mip_pass})
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_raycast TOP dmvr_mip PREFIX Vdmvr_mip_netlist NETLIST xc7

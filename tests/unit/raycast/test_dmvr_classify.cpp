@@ -6,7 +6,8 @@
 // host (re)loads all or some TF entries through tf_we_i and sets the frame registers; then rays
 // of random lengths (0: one empty beat) go through with random source idles and sink stalls.
 // Each beat is expected as pipeline.cpp calls the model: classify(d, first ? d : d_prev, regs),
-// d_prev the previous beat's density; an empty beat gives rgba 0; gradient and ctl pass through.
+// d_prev the previous beat's density of the same ray slot (with 8 slots the rays interleave beat
+// by beat); an empty beat gives rgba 0; gradient and ctl pass through.
 // Stimulus: tables of random entries with extreme ones (0, 2^C / 2^A, and now and then any
 // value of the field's bits), steps between neighbours from 0 to full scale both ways, constant
 // tables; densities random and extreme (0, the largest (2^D - 1)·2^W and above it, exact table
@@ -69,10 +70,11 @@ constexpr unsigned kCapacity = 4;
 
 // Verilator port <-> Bits: CData..QData up to 64 bits, VlWide<N> above.
 
-// The stream and register formats of one configuration and RayBits (the module header's).
+// The stream and register formats of one configuration, RayBits and RaySlots (the module
+// header's).
 struct Layout {
-  Layout(const dmvr::Formats& formats, unsigned ray_bits)
-      : f(formats), rays(ray_bits), w(static_cast<unsigned>(f.weight_bits)),
+  Layout(const dmvr::Formats& formats, unsigned ray_bits, unsigned ray_slots)
+      : f(formats), rays(ray_bits), slots(ray_slots), w(static_cast<unsigned>(f.weight_bits)),
         d(static_cast<unsigned>(f.density_bits)), g(static_cast<unsigned>(f.gradient_bits)),
         c(static_cast<unsigned>(f.color_bits)), a(static_cast<unsigned>(f.alpha_bits)) {}
   unsigned rgba() const { return 3 * (c + 1) + (a + 1); }
@@ -84,8 +86,9 @@ struct Layout {
   unsigned out_width() const { return rgba() + grad() + ctl(); }
   int64_t dens_max() const { return (int64_t{1} << dens()) - 1; }     // the field's largest
   int64_t dens_top() const { return ((int64_t{1} << d) - 1) << w; }  // (2^D - 1)·2^W
+  unsigned slot(std::uint64_t ray) const { return static_cast<unsigned>(ray & (slots - 1)); }
   dmvr::Formats f;
-  unsigned rays, w, d, g, c, a;
+  unsigned rays, slots, w, d, g, c, a;
 };
 
 void put_rgba(Bits& bits, unsigned pos, const Layout& l, const TfEntry& e) {
@@ -372,7 +375,14 @@ std::vector<Frame> random_frames(Rng& rng, const Layout& l, unsigned frames, uns
     regs.intervals = (i % 2 == 1) ^ (rng.below(4) == 0);
     random_intervals(rng, l, regs);
     fr.regs = regs;
-    fr.beats = random_rays(rng, l, regs, beats, ray);
+    // With ray slots, the rays interleave beat by beat.
+    std::vector<std::vector<Beat>> rays;
+    for (const Beat& b : random_rays(rng, l, regs, beats, ray)) {
+      if (b.first) rays.emplace_back();
+      rays.back().push_back(b);
+    }
+    const auto slot_of = [&](std::size_t r) { return l.slot(rays[r].front().ray); };
+    fr.beats = dmvr::unit::interleave_slots(rays, l.slots, slot_of, rng);
     out.push_back(std::move(fr));
   }
   return out;
@@ -446,6 +456,7 @@ struct Point {
   const char* name;
   const char* config;
   unsigned rays;
+  unsigned slots;  // RaySlots
   unsigned beats;  // per random run (the netlist simulates far more slowly)
   std::unique_ptr<ClassifyPorts> (*make)(const std::string& name, std::uint64_t seed);
   dmvr::Formats (*built)();  // the widths its package was generated with
@@ -454,13 +465,15 @@ struct Point {
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
 
 #define DMVR_CLASSIFY_POINT(config, rays)                                        \
-  {"rtl_" #config, #config, rays, 20000, &make<Vdmvr_classify_##config>,          \
+  {"rtl_" #config, #config, rays, 1, 20000, &make<Vdmvr_classify_##config>,       \
    &dmvr::sim::package_formats<Vdmvr_classify_##config##_dmvr_fixed_pkg>},
 const std::vector<Point> kPoints = {
     DMVR_CLASSIFY_POINTS(DMVR_CLASSIFY_POINT)
+    {"rtl_default_slots8", "default", DMVR_CLASSIFY_SLOTS_RAYS, 8, 20000,
+     &make<Vdmvr_classify_slots>, &dmvr::sim::package_formats<Vdmvr_classify_slots_dmvr_fixed_pkg>},
 #ifdef DMVR_NETLIST
     // The netlist has no package of its own: it was synthesised from the default one.
-    {"netlist_xc7_default", "default", DMVR_CLASSIFY_NETLIST_RAYS, 3000,
+    {"netlist_xc7_default", "default", DMVR_CLASSIFY_NETLIST_RAYS, 1, 3000,
      &make<Vdmvr_classify_netlist>,
      &dmvr::sim::package_formats<Vdmvr_classify_default_dmvr_fixed_pkg>},
 #endif
@@ -468,7 +481,7 @@ const std::vector<Point> kPoints = {
 #undef DMVR_CLASSIFY_POINT
 
 Layout layout(const Point& point) {
-  return Layout(dmvr::load_formats(dmvr::config_file(point.config)), point.rays);
+  return Layout(dmvr::load_formats(dmvr::config_file(point.config)), point.rays, point.slots);
 }
 
 // Drives the frames through the dut: per frame, with the pipeline empty, the TF writes (one
@@ -510,7 +523,7 @@ StreamLog run(ClassifyPorts& dut, const std::string& label, Rng& rng, const Layo
     dut.frame(fr.regs, l);
     for (std::size_t i = 0; i < fr.beats.size(); ++i) source.push(i);
     total += fr.beats.size();
-    int64_t d_prev = 0;  // the previous beat's density
+    std::vector<int64_t> d_prev(l.slots, 0);  // each slot's previous beat's density
     while (scoreboard.matched() < total) {
       if (script) script(dut.cycle(), sink);
       const bool in_valid = source.valid();
@@ -522,8 +535,8 @@ StreamLog run(ClassifyPorts& dut, const std::string& label, Rng& rng, const Layo
       log.in_stalls += in_ready ? 0 : 1;
       if (source.edge(in_ready)) {
         const Beat& b = fr.beats[index];
-        scoreboard.expect(expected(fr.regs, b, d_prev));
-        d_prev = b.density;
+        scoreboard.expect(expected(fr.regs, b, d_prev[l.slot(b.ray)]));
+        d_prev[l.slot(b.ray)] = b.density;
         log.in_at.push_back(dut.cycle());
         moved = true;
       }

@@ -5,10 +5,13 @@
 // the ray's last sample. Random rays (lengths 0 via `empty`, 1, short and long; colours and
 // alphas from 0 to 1.0, opaque runs; terminated rays whose tail the caster cut short), frames
 // of ERT values from 0 to 2^Q, random source idles and sink stalls, in the default and narrow
-// configurations and on the Yosys xc7 netlist. Every pixel beat is scoreboarded; stop_o and
-// discarded_o, samples_o are compared with the model at every cycle (stop_o and stop_ray_o one
-// cycle after the terminating sample is taken, the counters counting the beats taken so far).
+// configurations and on the Yosys xc7 netlists (one slot and 8). Every pixel beat is
+// scoreboarded; stop_o and discarded_o, samples_o are compared with the model at every cycle
+// (stop_o and stop_ray_o one cycle after the terminating sample is taken, the counters counting
+// the beats taken so far).
 // MIP frames (one beat per ray, random tables, empty rays) alternate with compositing frames.
+// With ray slots (RaySlots 8) the rays interleave beat by beat (each slot's in order), so every
+// slot's Acc, Col and dropping state are exercised side by side.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -106,6 +109,7 @@ struct Point {
   const char* config;
   Formats (*built)();
   std::unique_ptr<CompositePorts> (*make)(const std::string& name, std::uint64_t seed);
+  unsigned slots;  // RaySlots
 };
 
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
@@ -116,14 +120,20 @@ std::unique_ptr<CompositePorts> make(const std::string& name, std::uint64_t seed
 }
 
 #define DMVR_COMPOSITE_POINT(config, cls) \
-  {"rtl_" #config, #config, &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>, &make<cls>},
+  {"rtl_" #config, #config, &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>, &make<cls>, 1},
 const std::vector<Point> kPoints = {
     DMVR_COMPOSITE_MODELS(DMVR_COMPOSITE_POINT)
+    {"rtl_default_slots8", "default",
+     &dmvr::sim::package_formats<Vdmvr_composite_slots_dmvr_fixed_pkg>,
+     &make<Vdmvr_composite_slots>, 8},
 #ifdef DMVR_NETLIST
     // The netlist has no package: it is the default configuration's RTL.
     {"netlist_xc7_default", "default",
      &dmvr::sim::package_formats<Vdmvr_composite_default_dmvr_fixed_pkg>,
-     &make<Vdmvr_composite_netlist>},
+     &make<Vdmvr_composite_netlist>, 1},
+    {"netlist_xc7_slots8", "default",
+     &dmvr::sim::package_formats<Vdmvr_composite_default_dmvr_fixed_pkg>,
+     &make<Vdmvr_composite_slots_netlist>, 8},
 #endif
 };
 #undef DMVR_COMPOSITE_POINT
@@ -137,12 +147,23 @@ struct Beat {
   bool dropped = false;     // after the terminating sample: taken, dropped, counted
   bool composited = false;  // counted by samples_o
   std::uint64_t ray = 0;    // its ctl ray field
+  bool ends = false;        // its ray's pixel follows it: `pixel` (rgb, terminated, ray)
+  std::uint64_t pixel = 0;
 };
 
 struct Ray {
   std::vector<Beat> beats;
   std::uint64_t pixel = 0;  // rgb | terminated << 24
   bool terminated = false;
+  // Marks the beat after which the pixel comes: the terminating one, else the last.
+  void mark_end(std::uint64_t id) {
+    auto end = std::find_if(beats.begin(), beats.end(), [](const Beat& b) {
+      return b.terminates;
+    });
+    if (end == beats.end()) --end;
+    end->ends = true;
+    end->pixel = pixel | id << 25;
+  }
 };
 
 class Stimulus {
@@ -190,6 +211,7 @@ class Stimulus {
       ray.beats.push_back({junk | pack({0, 0, 0}, 0, true, true, true, id), false, false, false,
                            id});
       ray.pixel = 0;
+      ray.mark_end(id);
       return ray;
     }
     // Per ray: how opaque, and maybe a run of opaque samples.
@@ -243,6 +265,7 @@ class Stimulus {
     const std::array<std::uint8_t, 3> px = dmvr::composite_pixel(acc, f_);
     ray.pixel = px[0] | (std::uint64_t{px[1]} << 8) | (std::uint64_t{px[2]} << 16) |
                 (std::uint64_t{ray.terminated} << 24);
+    ray.mark_end(id);
     return ray;
   }
 
@@ -262,6 +285,7 @@ class Stimulus {
     const std::array<std::uint8_t, 3> px =
         dmvr::mip_pixel(empty ? -1 : j << f_.weight_bits, regs);
     ray.pixel = px[0] | (std::uint64_t{px[1]} << 8) | (std::uint64_t{px[2]} << 16);
+    ray.mark_end(id);
     return ray;
   }
 
@@ -318,7 +342,7 @@ struct RunStats {
 // Sends every frame's beats through the dut (draining between frames, where ERT changes) and
 // checks pixels (scoreboard), stop_o and discarded_o (every cycle).
 RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
-             Bench<CompositePorts>& bench) {
+             Bench<CompositePorts>& bench, unsigned slots) {
   CompositePorts& dut = *bench.dut;
   Rng traffic_rng(bench.rng.next());
   dmvr::sim::StreamSource source(traffic_rng, profile.idle_percent);
@@ -342,12 +366,13 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
   dut.drive(false, 0, false, 0, false);
   dut.reset();
   for (const Frame& frame : frames) {
-    for (const Ray& ray : frame.rays) {
-      for (const Beat& beat : ray.beats) {
-        source.push(beat.data);
-        sent.push_back(beat);
-      }
-      pixels.expect(ray.pixel);
+    std::vector<std::vector<Beat>> rays;
+    for (const Ray& ray : frame.rays) rays.push_back(ray.beats);
+    const auto slot_of = [&](std::size_t r) { return rays[r].front().ray & (slots - 1); };
+    for (const Beat& beat : dmvr::unit::interleave_slots(rays, slots, slot_of, bench.rng)) {
+      source.push(beat.data);
+      sent.push_back(beat);
+      if (beat.ends) pixels.expect(beat.pixel);
     }
     while (pixels.outstanding() != 0 || source.pending() != 0) {
       const bool in_valid = source.valid();
@@ -425,7 +450,7 @@ TEST_P(CompositeRandom, MatchesModel) {
     for (int i = 0; i < 150; ++i) frame.rays.push_back(stim.ray(stim.length(), ert));
     frames.push_back(std::move(frame));
   }
-  const RunStats stats = run(profile, frames, bench);
+  const RunStats stats = run(profile, frames, bench, point.slots);
   std::cout << bench.label << ": " << stats.pixels << " pixels, " << stats.samples
             << " input beats, " << stats.terminated << " terminated rays, " << stats.discarded
             << " discarded beats, " << stats.graded << " graded pixels compared\n";
@@ -453,7 +478,7 @@ TEST_P(CompositeRandom, MipMatchesModel) {
     for (int i = 0; i < 40; ++i) composite.rays.push_back(stim.ray(stim.length(), ert));
     frames.push_back(std::move(composite));
   }
-  const RunStats stats = run(profile, frames, bench);
+  const RunStats stats = run(profile, frames, bench, point.slots);
   EXPECT_GT(stats.graded, 600u);
   EXPECT_EQ(stats.pixels, 3u * 440u);
 }
@@ -475,12 +500,12 @@ TEST_P(CompositePoint, FullThroughput) {
   const std::int64_t one = std::int64_t{1} << f.accum_bits;
   Frame short_rays{one, {}};
   for (int i = 0; i < 400; ++i) short_rays.rays.push_back(stim.ray(i % 5 == 0 ? 0 : 1, one));
-  const RunStats a = run({"none", 0, 0}, {short_rays}, bench);
+  const RunStats a = run({"none", 0, 0}, {short_rays}, bench, point.slots);
   dmvr::unit::expect_full_throughput(a.log, 400, kLatency);
 
   Frame long_rays{(one * 95 + 50) / 100, {}};
   for (int i = 0; i < 20; ++i) long_rays.rays.push_back(stim.ray(200, long_rays.ert, false));
-  const RunStats b = run({"none", 0, 0}, {long_rays}, bench);
+  const RunStats b = run({"none", 0, 0}, {long_rays}, bench, point.slots);
   EXPECT_EQ(b.log.in_at.size(), 20u * 200u);
   dmvr::unit::expect_gapless(b.log.in_at, "input");
   EXPECT_EQ(b.log.in_stalls, 0u);
@@ -495,7 +520,7 @@ TEST_P(CompositePoint, BackPressure) {
   Stimulus stim(f, bench.rng);
   Frame frame{std::int64_t{1} << f.accum_bits, {}};
   for (int i = 0; i < 300; ++i) frame.rays.push_back(stim.ray(bench.rng.below(3), frame.ert));
-  const RunStats stats = run({"busy", 0, 97}, {frame}, bench);
+  const RunStats stats = run({"busy", 0, 97}, {frame}, bench, point.slots);
   EXPECT_GT(stats.log.in_stalls, 200u);
 }
 

@@ -4,8 +4,9 @@
 // short, long) with random and extreme densities (0, the largest (2^D - 1)·2^W, runs of one
 // value, rising and falling ramps so the maximum is first, last or inside), random pass and ray
 // fields, MIP frames alternating with pass-through frames, random source idles and sink
-// stalls, in the default and narrow configurations and on the Yosys xc7 netlist. Every beat is
-// scoreboarded; samples_o is compared with the model's count at every cycle.
+// stalls, in the default and narrow configurations, with 8 ray slots (rays interleaved beat by
+// beat, each slot's in order) and on the Yosys xc7 netlist. Every beat is scoreboarded;
+// samples_o is compared with the model's count at every cycle.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <deque>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <tuple>
@@ -66,20 +68,23 @@ struct Point {
   const char* config;
   Formats (*built)();
   std::unique_ptr<MipPorts> (*make)(const std::string& name, std::uint64_t seed);
+  unsigned slots;  // RaySlots
 };
 
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
 
 #define DMVR_MIP_POINT(config, cls)                                     \
   {"rtl_" #config, #config, &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>, \
-   &dmvr::sim::make_dut<MipDut<cls>, MipPorts>},
+   &dmvr::sim::make_dut<MipDut<cls>, MipPorts>, 1},
 const std::vector<Point> kPoints = {
     DMVR_MIP_MODELS(DMVR_MIP_POINT)
+    {"rtl_default_slots8", "default", &dmvr::sim::package_formats<Vdmvr_mip_slots_dmvr_fixed_pkg>,
+     &dmvr::sim::make_dut<MipDut<Vdmvr_mip_slots>, MipPorts>, 8},
 #ifdef DMVR_NETLIST
     // The netlist has no package: it is the default configuration's RTL.
     {"netlist_xc7_default", "default",
      &dmvr::sim::package_formats<Vdmvr_mip_default_dmvr_fixed_pkg>,
-     &dmvr::sim::make_dut<MipDut<Vdmvr_mip_netlist>, MipPorts>},
+     &dmvr::sim::make_dut<MipDut<Vdmvr_mip_netlist>, MipPorts>, 1},
 #endif
 };
 #undef DMVR_MIP_POINT
@@ -151,7 +156,7 @@ struct Frame {
 // Sends the frames' beats (draining between frames, where mip_i changes); every output beat
 // scoreboarded, samples_o checked every cycle.
 StreamLog run(const TrafficProfile& profile, const std::vector<Frame>& frames,
-              Bench<MipPorts>& bench, const Stimulus& stim) {
+              Bench<MipPorts>& bench, const Stimulus& stim, unsigned slots) {
   MipPorts& dut = *bench.dut;
   Rng traffic_rng(bench.rng.next());
   dmvr::sim::StreamSource source(traffic_rng, profile.idle_percent);
@@ -165,14 +170,19 @@ StreamLog run(const TrafficProfile& profile, const std::vector<Frame>& frames,
   dut.set_mip(false);
   dut.drive(false, 0, false);
   dut.reset();
+  // A beat in and, if any, the beat that follows it out.
+  struct Step {
+    Beat in;
+    std::optional<Beat> out;
+  };
   for (const Frame& frame : frames) {
     dut.set_mip(frame.mip);
+    std::vector<std::vector<Step>> rays;
     for (const std::vector<Beat>& ray : frame.rays) {
       std::int64_t largest = -1;  // the model's loop
+      std::vector<Step> steps;
       for (const Beat& beat : ray) {
-        source.push(stim.pack(beat));
-        counted.push_back(frame.mip && !beat.empty);
-        if (!frame.mip) out.expect(stim.pack(beat));
+        steps.push_back({beat, frame.mip ? std::nullopt : std::optional<Beat>(beat)});
         if (!beat.empty && beat.density > largest) largest = beat.density;
       }
       if (frame.mip) {
@@ -181,8 +191,15 @@ StreamLog run(const TrafficProfile& profile, const std::vector<Frame>& frames,
           reduced.density = largest;
           reduced.first = true;
         }
-        out.expect(stim.pack(reduced));
+        steps.back().out = reduced;
       }
+      rays.push_back(std::move(steps));
+    }
+    const auto slot_of = [&](std::size_t r) { return rays[r].front().in.ray & (slots - 1); };
+    for (const Step& step : dmvr::unit::interleave_slots(rays, slots, slot_of, bench.rng)) {
+      source.push(stim.pack(step.in));
+      counted.push_back(frame.mip && !step.in.empty);
+      if (step.out) out.expect(stim.pack(*step.out));
     }
     while (out.outstanding() != 0 || source.pending() != 0) {
       dut.drive(source.valid(), source.data(), sink.ready());
@@ -235,7 +252,7 @@ TEST_P(MipRandom, MatchesModel) {
     for (int i = 0; i < 150; ++i) frame.rays.push_back(stim.ray(stim.length()));
     frames.push_back(std::move(frame));
   }
-  const StreamLog log = run(profile, frames, bench, stim);
+  const StreamLog log = run(profile, frames, bench, stim, point.slots);
   std::cout << bench.label << ": " << log.in_at.size() << " beats in, " << log.out_at.size()
             << " out\n";
 }
@@ -256,7 +273,7 @@ TEST_P(MipPoint, FullThroughput) {
   for (const bool mip : {true, false}) {
     Frame frame{mip, {}};
     for (int i = 0; i < 50; ++i) frame.rays.push_back(stim.ray(1 + i % 7));
-    const StreamLog log = run({"none", 0, 0}, {frame}, bench, stim);
+    const StreamLog log = run({"none", 0, 0}, {frame}, bench, stim, point.slots);
     dmvr::unit::expect_gapless(log.in_at, "input");
     EXPECT_EQ(log.in_stalls, 0u);
   }

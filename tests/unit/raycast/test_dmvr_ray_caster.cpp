@@ -8,14 +8,18 @@
 // the presented one from k to min(k + m, k_last). Frames: real scenes (make_frame_registers at
 // small camera sizes) and random registers (tiny and large steps, zero step components,
 // axis-aligned rays, origins on the box faces and edges, rays that miss, 1x1 and odd sizes, the
-// largest volume and coordinates). Default and narrow configurations and the Yosys xc7 netlist.
+// largest volume and coordinates). Default and narrow configurations, 8 ray slots (rays in
+// flight interleaved: each beat checked against the ray in its slot, pulses also for rays in
+// other slots) and the Yosys xc7 netlists (one slot and 8).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -49,7 +53,6 @@ using dmvr::unit::Bench;
 using dmvr::unit::ParamName;
 
 constexpr const char* kUnit = "dmvr_ray_caster";
-constexpr unsigned kRayBits = 8;
 
 // A beat of any width as 32-bit words.
 struct Bits {
@@ -90,16 +93,20 @@ Bits from_port(const Port& port, unsigned width) {
   return bits;
 }
 
+// The widths of one point: its formats, RayBits and RaySlots.
 struct Layout {
-  explicit Layout(const Formats& f)
-      : F(static_cast<unsigned>(f.pos_frac)),
+  Layout(const Formats& f, unsigned ray_bits, unsigned ray_slots)
+      : ray_bits(ray_bits), slots(ray_slots),
+        slot_bits(static_cast<unsigned>(std::countr_zero(ray_slots))),
+        F(static_cast<unsigned>(f.pos_frac)),
         P(static_cast<unsigned>(f.pos_int + f.pos_frac)),
         PX(static_cast<unsigned>(f.dim_bits + f.pos_frac)),
         NB(static_cast<unsigned>(f.dim_bits + 1)),
         DW(static_cast<unsigned>(f.dir_frac + 3)),
         SSW(static_cast<unsigned>(f.pos_frac + 5)) {}
-  unsigned F, P, PX, NB, DW, SSW;
-  unsigned smp_width() const { return 3 * PX + 3 + kRayBits; }
+  unsigned ray_bits, slots, slot_bits, F, P, PX, NB, DW, SSW;
+  unsigned smp_width() const { return 3 * PX + 3 + ray_bits; }
+  unsigned pixel_bits() const { return ray_bits - slot_bits; }
 };
 
 Bits vec_bits(const dmvr::Vec3i& v, unsigned n) {
@@ -129,7 +136,7 @@ std::string format(const Beat& b) {
 class CasterPorts {
  public:
   virtual ~CasterPorts() = default;
-  virtual void frame(const FrameRegisters& r, const Layout& l) = 0;
+  virtual void frame(const FrameRegisters& r, const Layout& l, unsigned slots_in_use) = 0;
   virtual void seed_write(bool we, std::uint64_t addr, std::uint64_t data) = 0;
   virtual void drive(bool start, bool ready, bool stop, unsigned stop_ray, bool skip,
                      unsigned skip_ray, std::uint64_t skip_count) = 0;
@@ -147,7 +154,9 @@ class CasterDut final : public CasterPorts {
  public:
   CasterDut(const std::string& name, std::uint64_t seed)
       : sim_(name, seed, dmvr::sim::TraceRequest::from_env(name)) {}
-  void frame(const FrameRegisters& r, const Layout& l) override {
+  void frame(const FrameRegisters& r, const Layout& l, unsigned slots_in_use) override {
+    sim_->ray_slots_i = static_cast<std::remove_reference_t<decltype(sim_->ray_slots_i)>>(
+        slots_in_use);
     sim_->width_i = static_cast<std::uint16_t>(r.width);
     sim_->height_i = static_cast<std::uint16_t>(r.height);
     to_port(sim_->vol_dim_i, vec_bits(r.vol_dim, l.NB), 3 * l.NB);
@@ -171,9 +180,9 @@ class CasterDut final : public CasterPorts {
     sim_->start_i = start;
     sim_->smp_ready_i = ready;
     sim_->stop_i = stop;
-    sim_->stop_ray_i = static_cast<std::uint8_t>(stop_ray);
+    sim_->stop_ray_i = static_cast<std::remove_reference_t<decltype(sim_->stop_ray_i)>>(stop_ray);
     sim_->skip_valid_i = skip;
-    sim_->skip_ray_i = static_cast<std::uint8_t>(skip_ray);
+    sim_->skip_ray_i = static_cast<std::remove_reference_t<decltype(sim_->skip_ray_i)>>(skip_ray);
     sim_->skip_count_i =
         static_cast<std::remove_reference_t<decltype(sim_->skip_count_i)>>(skip_count);
     sim_.eval();
@@ -187,7 +196,7 @@ class CasterDut final : public CasterPorts {
     beat.first = b.get(c, 1);
     beat.last = b.get(c + 1, 1);
     beat.empty = b.get(c + 2, 1);
-    beat.ray = static_cast<unsigned>(b.get(c + 3, kRayBits));
+    beat.ray = static_cast<unsigned>(b.get(c + 3, l.ray_bits));
     return beat;
   }
   bool busy() override { return sim_->busy_o; }
@@ -208,6 +217,7 @@ std::unique_ptr<CasterPorts> make(const std::string& name, std::uint64_t seed) {
 struct Point {
   const char* name;
   const char* config;
+  unsigned ray_bits, slots;  // RayBits, RaySlots
   unsigned frames;  // random frames per run
   std::unique_ptr<CasterPorts> (*make)(const std::string& name, std::uint64_t seed);
   dmvr::Formats (*built)();
@@ -216,25 +226,44 @@ struct Point {
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
 
 #define DMVR_CASTER_POINT(config, cls) \
-  {"rtl_" #config, #config, 400, &make<cls>, &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>},
+  {"rtl_" #config, #config, 8, 1, 400, &make<cls>,                 \
+   &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>},
 const std::vector<Point> kPoints = {
     DMVR_CASTER_MODELS(DMVR_CASTER_POINT)
+    {"rtl_default_slots8", "default", DMVR_CASTER_SLOTS_RAY_BITS, 8, 400,
+     &make<Vdmvr_ray_caster_slots>,
+     &dmvr::sim::package_formats<Vdmvr_ray_caster_slots_dmvr_fixed_pkg>},
 #ifdef DMVR_NETLIST
-    {"netlist_xc7_default", "default", 12, &make<Vdmvr_ray_caster_netlist>,
+    {"netlist_xc7_default", "default", 8, 1, 12, &make<Vdmvr_ray_caster_netlist>,
+     &dmvr::sim::package_formats<Vdmvr_ray_caster_default_dmvr_fixed_pkg>},
+    {"netlist_xc7_slots8", "default", DMVR_CASTER_SLOTS_RAY_BITS, 8, 12,
+     &make<Vdmvr_ray_caster_slots_netlist>,
      &dmvr::sim::package_formats<Vdmvr_ray_caster_default_dmvr_fixed_pkg>},
 #endif
 };
 #undef DMVR_CASTER_POINT
 
 // ---- The expected stream, with the stop/skip rules ----
+
+// Every ray's expected beats, with up to `slots` rays in flight: a taken beat belongs to the ray
+// in its slot (the low slot_bits of `ray`), or is the first beat of a ray not started yet (the
+// earliest whose pixel bits match; with one slot, the next in raster order).
 class Expectation {
  public:
-  explicit Expectation(const FrameRegisters& regs) {
-    for (int py = 0; py < regs.height; ++py)
-      for (int px = 0; px < regs.width; ++px) rays_.push_back(dmvr::cast_ray(regs, px, py));
-    start_ray();
+  Expectation(const FrameRegisters& regs, const Layout& l, unsigned slots)
+      : l_(l), slots_(slots), in_slot_(slots) {
+    for (int py = 0; py < regs.height; ++py) {
+      for (int px = 0; px < regs.width; ++px) {
+        const dmvr::FixedRay r = dmvr::cast_ray(regs, px, py);
+        RayState st;
+        st.k = r.k_first;
+        st.end = r.k_first + (r.count ? r.count - 1 : 0);
+        rays_.push_back(r);
+        state_.push_back(st);
+      }
+    }
   }
-  bool done() const { return cur_ >= rays_.size(); }
+  bool done() const { return finished_ == rays_.size(); }
   std::size_t ray_count() const { return rays_.size(); }
   std::uint64_t hits() const {
     std::uint64_t n = 0;
@@ -246,79 +275,137 @@ class Expectation {
     for (const auto& r : rays_) n += r.count ? static_cast<std::uint64_t>(r.count) : 1;
     return n;
   }
-  Beat next() const {
+
+  // The ray a presented beat belongs to, and what it should be; "" if it is as expected, else
+  // the complaint.
+  std::string check(const Beat& b, std::size_t& ray) const {
+    const unsigned slot = b.ray & (l_.slots - 1);
+    if (slot >= slots_) return "slot " + std::to_string(slot) + " is not in use";
+    if (in_slot_[slot]) {
+      ray = *in_slot_[slot];
+    } else {
+      const std::uint64_t mask = (std::uint64_t{1} << l_.pixel_bits()) - 1;
+      ray = next_;
+      while (ray < rays_.size() && (state_[ray].started || (ray & mask) != b.ray >> l_.slot_bits))
+        ++ray;
+      if (ray == rays_.size() || (slots_ == 1 && ray != next_)) {
+        return "a first beat of no ray waiting to start";
+      }
+    }
+    const Beat want = expected(ray, slot);
+    if (b == want) return "";
+    return "expected " + format(want);
+  }
+  // The beat of `ray` was taken (check() said so).
+  void taken(std::size_t ray, unsigned slot) {
+    RayState& st = state_[ray];
+    const bool last = expected(ray, slot).last;
+    if (!st.started) {
+      st.started = true;
+      st.slot = slot;
+      in_slot_[slot] = ray;
+      while (next_ < rays_.size() && state_[next_].started) ++next_;
+    }
+    st.first = false;
+    if (last) {
+      in_slot_[slot].reset();
+      st.finished = true;
+      ++finished_;
+      return;
+    }
+    ++st.k;
+    if (st.pend_skip != 0 && !st.stopped) st.k = std::min(st.k + st.pend_skip, st.end);
+    if (st.pend_stop && !st.stopped) {
+      st.end = st.k;
+      st.stopped = true;
+    }
+    st.pend_skip = 0;
+    st.pend_stop = false;
+  }
+  // A pulse for a ray in flight whose last beat is not taken. held: its beat is presented and
+  // not taken, the pulse applies after that beat; else to its next beat.
+  void skip(std::size_t ray, std::int64_t m, bool held) {
+    RayState& st = state_[ray];
+    if (held) {
+      if (!st.pend_stop && !st.stopped) st.pend_skip += m;
+    } else if (!st.stopped) {
+      st.k = std::min(st.k + m, st.end);
+    }
+  }
+  void stop(std::size_t ray, bool held) {
+    RayState& st = state_[ray];
+    if (held) {
+      st.pend_stop = true;
+    } else if (!st.stopped) {
+      st.end = st.k;
+      st.stopped = true;
+    }
+  }
+  // The `ray` field of a started ray.
+  unsigned id(std::size_t ray) const {
+    const std::uint64_t mask = (std::uint64_t{1} << l_.pixel_bits()) - 1;
+    return static_cast<unsigned>(((ray & mask) << l_.slot_bits) | state_[ray].slot);
+  }
+  // Rays in flight that have begun and whose last beat is not taken (not `except`).
+  std::vector<std::size_t> in_flight(std::size_t except) const {
+    std::vector<std::size_t> out;
+    for (const auto& r : in_slot_) {
+      if (r && *r != except && rays_[*r].count != 0) out.push_back(*r);
+    }
+    return out;
+  }
+  // A `ray` field that names no ray in a slot (a finished ray's, whose pixel bits no ray in a
+  // slot or waiting for one shares), if there is one.
+  std::optional<unsigned> idle_id(Rng& rng) const {
+    if (next_ == 0) return std::nullopt;
+    const std::size_t ray = rng.below(static_cast<std::uint32_t>(next_));
+    if (!state_[ray].finished) return std::nullopt;
+    const std::uint64_t mask = (std::uint64_t{1} << l_.pixel_bits()) - 1;
+    for (std::size_t w = next_; w < std::min(rays_.size(), next_ + 2 * l_.slots + 4); ++w) {
+      if ((w & mask) == (ray & mask)) return std::nullopt;
+    }
+    for (const auto& r : in_slot_) {
+      if (r && (*r & mask) == (ray & mask)) return std::nullopt;
+    }
+    return id(ray);
+  }
+
+ private:
+  struct RayState {
+    std::int64_t k = 0, end = 0, pend_skip = 0;
+    bool first = true, stopped = false, pend_stop = false, started = false, finished = false;
+    unsigned slot = 0;
+  };
+  Beat expected(std::size_t ray, unsigned slot) const {
+    const RayState& st = state_[ray];
+    const std::uint64_t mask = (std::uint64_t{1} << l_.pixel_bits()) - 1;
     Beat b;
-    const dmvr::FixedRay& r = rays_[cur_];
-    b.ray = static_cast<unsigned>(cur_ & ((1u << kRayBits) - 1));
+    b.ray = static_cast<unsigned>(((ray & mask) << l_.slot_bits) | slot);
+    const dmvr::FixedRay& r = rays_[ray];
     if (r.count == 0) {
       b.first = b.last = b.empty = true;
       return b;
     }
-    const dmvr::Vec3i p = dmvr::sample_position(r, k_);
+    const dmvr::Vec3i p = dmvr::sample_position(r, st.k);
     for (int a = 0; a < 3; ++a) b.pos[a] = p[a];
-    b.first = first_;
-    b.last = k_ == end_;
+    b.first = st.first;
+    b.last = st.k == st.end;
     return b;
   }
-  // The beat next() described was observed.
-  void observed() {
-    const Beat b = next();
-    if (b.last) {
-      ++cur_;
-      if (!done()) start_ray();
-      return;
-    }
-    ++k_;
-    first_ = false;
-    if (pend_skip_ != 0 && !stopped_) k_ = std::min(k_ + pend_skip_, end_);
-    if (pend_stop_ && !stopped_) {
-      end_ = k_;
-      stopped_ = true;
-    }
-    pend_skip_ = 0;
-    pend_stop_ = false;
-  }
-  // A pulse for the current ray, whose beat `held` (presented and not taken) or just taken is
-  // not its last. held: it applies after that beat; else: to the next beat.
-  void skip(std::int64_t m, bool held) {
-    if (held) {
-      if (!pend_stop_ && !stopped_) pend_skip_ += m;
-    } else if (!stopped_) {
-      k_ = std::min(k_ + m, end_);
-    }
-  }
-  void stop(bool held) {
-    if (held) {
-      pend_stop_ = true;
-    } else if (!stopped_) {
-      end_ = k_;
-      stopped_ = true;
-    }
-  }
-  unsigned current_ray_bits() const {
-    return static_cast<unsigned>(cur_ & ((1u << kRayBits) - 1));
-  }
-
- private:
-  void start_ray() {
-    const dmvr::FixedRay& r = rays_[cur_];
-    k_ = r.k_first;
-    end_ = r.k_first + (r.count ? r.count - 1 : 0);
-    first_ = true;
-    stopped_ = pend_stop_ = false;
-    pend_skip_ = 0;
-  }
+  Layout l_;
+  unsigned slots_;
   std::vector<dmvr::FixedRay> rays_;
-  std::size_t cur_ = 0;
-  std::int64_t k_ = 0, end_ = 0, pend_skip_ = 0;
-  bool first_ = true, stopped_ = false, pend_stop_ = false;
+  std::vector<RayState> state_;
+  std::vector<std::optional<std::size_t>> in_slot_;  // the ray in each slot
+  std::size_t next_ = 0;                             // the first ray not started
+  std::size_t finished_ = 0;
 };
 
 struct Traffic {
   unsigned stall_percent = 0;
   unsigned stop_percent = 0;   // per edge with a presented beat
   unsigned skip_percent = 0;
-  unsigned other_percent = 0;  // pulses for other rays
+  unsigned other_percent = 0;  // pulses for other rays: in flight, or in no slot
 };
 
 struct FrameLog {
@@ -335,14 +422,22 @@ void load_seed(CasterPorts& dut, const Formats& f) {
   dut.seed_write(false, 0, 0);
 }
 
-// One frame through the dut (already reset, seed loaded); every beat compared.
+// The slots a RAY_SLOTS value uses.
+unsigned slots_used(unsigned ray_slots, const Layout& l) {
+  return std::clamp(ray_slots, 1u, l.slots);
+}
+
+// One frame through the dut (already reset, seed loaded) with `ray_slots` on ray_slots_i;
+// every beat compared.
 FrameLog run_frame(CasterPorts& dut, const std::string& label, Rng& rng, const FrameRegisters& regs,
-                   const Traffic& t) {
-  const Layout l(regs.formats);
-  Expectation exp(regs);
+                   const Layout& l, unsigned ray_slots, const Traffic& t) {
+  Expectation exp(regs, l, slots_used(ray_slots, l));
+  if (l.slots > 1 && exp.ray_count() > (std::size_t{1} << l.pixel_bits())) {
+    dmvr::sim::fail(label, dut.cycle(), "frame too large for the ray field's pixel bits");
+  }
   dmvr::sim::Watchdog watchdog(label, 5000);
   FrameLog log;
-  dut.frame(regs, l);
+  dut.frame(regs, l, ray_slots);
   dut.drive(true, false, false, 0, false, 0, 0);
   watchdog.cycle(dut.cycle(), true);
   dut.tick();
@@ -357,18 +452,41 @@ FrameLog run_frame(CasterPorts& dut, const std::string& label, Rng& rng, const F
     dut.drive(false, ready, false, 0, false, 0, 0);
     const bool valid = dut.valid();
     Beat presented;
-    if (valid) presented = dut.data(l);
-    // Pulses, decided against the presented beat.
-    bool stop_for_cur = false, skip_for_cur = false;
+    std::size_t ray = 0;  // the presented beat's
+    if (valid) {
+      presented = dut.data(l);
+      if (exp.done()) {
+        dmvr::sim::fail(label, dut.cycle(), "beat after the frame: " + format(presented));
+      }
+      const std::string wrong = exp.check(presented, ray);
+      if (!wrong.empty()) {
+        dmvr::sim::fail(label, dut.cycle(), "beat " + std::to_string(matched) + " = " +
+                                                format(presented) + ": " + wrong);
+      }
+    }
+    // Pulses, decided against the presented beat: for its ray, for another ray in flight (its
+    // next beat), or for a ray in no slot (ignored).
+    std::optional<std::size_t> stop_for, skip_for;
+    bool stop_held = false, skip_held = false;
     std::int64_t m = 0;
+    const auto other = [&](std::optional<std::size_t>& target) -> std::optional<unsigned> {
+      const std::vector<std::size_t> flying = exp.in_flight(ray);
+      if (!flying.empty() && rng.percent(50)) {
+        target = flying[rng.below(static_cast<std::uint32_t>(flying.size()))];
+        return exp.id(*target);
+      }
+      return exp.idle_id(rng);
+    };
     if (valid) {
       if (rng.percent(t.stop_percent)) {
         stop = true;
         stop_ray = presented.ray;
-        stop_for_cur = !presented.last;
+        if (!presented.last) stop_for = ray;
+        stop_held = !ready;
       } else if (rng.percent(t.other_percent)) {
-        stop = true;
-        stop_ray = (presented.ray + 2 + rng.below((1u << kRayBits) - 3)) & ((1u << kRayBits) - 1);
+        const std::optional<unsigned> id = other(stop_for);
+        stop = id.has_value();
+        stop_ray = id.value_or(0);
       }
       if (rng.percent(t.skip_percent)) {
         skip = true;
@@ -381,33 +499,26 @@ FrameLog run_frame(CasterPorts& dut, const std::string& label, Rng& rng, const F
         }
         if (rng.percent(5)) m = max_count - 1;
         skip_count = static_cast<std::uint64_t>(m);
-        skip_for_cur = !presented.last && !presented.empty;
+        if (!presented.last && !presented.empty) skip_for = ray;
+        skip_held = !ready;
       } else if (rng.percent(t.other_percent)) {
-        skip = true;
-        skip_ray = (presented.ray + 2 + rng.below((1u << kRayBits) - 3)) & ((1u << kRayBits) - 1);
-        skip_count = rng.bits(4);
+        const std::optional<unsigned> id = other(skip_for);
+        skip = id.has_value();
+        skip_ray = id.value_or(0);
+        m = static_cast<std::int64_t>(rng.bits(4));
+        skip_count = static_cast<std::uint64_t>(m);
       }
     }
     dut.drive(false, ready, stop, stop_ray, skip, skip_ray, skip_count);
     bool moved = false;
     if (valid && ready) {
-      if (exp.done()) {
-        dmvr::sim::fail(label, dut.cycle(), "beat after the frame: " + format(presented));
-      }
-      const Beat want = exp.next();
-      if (!(presented == want)) {
-        dmvr::sim::fail(label, dut.cycle(),
-                        "beat " + std::to_string(matched) + " = " + format(presented) +
-                            ", expected " + format(want));
-      }
-      exp.observed();
+      exp.taken(ray, presented.ray & (l.slots - 1));
       ++matched;
       moved = true;
     }
     // The pulses apply to the beat after the presented one.
-    const bool held = valid && !ready;
-    if (skip_for_cur) exp.skip(m, held);
-    if (stop_for_cur) exp.stop(held);
+    if (skip_for) exp.skip(*skip_for, m, skip_held && *skip_for == ray);
+    if (stop_for) exp.stop(*stop_for, stop_held && *stop_for == ray);
     if (ready && !valid && dut.busy()) ++log.bubbles;
     watchdog.cycle(dut.cycle(), moved);
     dut.tick();
@@ -441,7 +552,7 @@ FrameRegisters base_regs(const Formats& f) {
 // Random registers within the formats: origin and direction of every pixel stay in s(P) and
 // s(DW) (their extremes are at the corner pixels).
 FrameRegisters random_regs(Rng& rng, const Formats& f) {
-  const Layout l(f);
+  const Layout l(f, 1, 1);  // the formats' widths only
   FrameRegisters r = base_regs(f);
   const int sizes[] = {1, 1, 2, 3, 5, 7, 9, 12};
   r.width = sizes[rng.below(8)];
@@ -534,7 +645,9 @@ FrameRegisters scene_regs(const std::string& file, const Formats& f, int w, int 
   return dmvr::make_frame_registers(scene, volume, dmvr::VoxelMapping{}, f);
 }
 
-std::uint64_t frame_samples(const FrameRegisters& r) { return Expectation(r).total_samples(); }
+std::uint64_t frame_samples(const FrameRegisters& r) {
+  return Expectation(r, Layout(r.formats, 1, 1), 1).total_samples();
+}
 
 class CasterPoint : public ::testing::TestWithParam<Point> {};
 
@@ -546,9 +659,12 @@ TEST_P(CasterPoint, BuiltWidthsEqualTheConfiguration) {
 
 struct CasterSetup {
   Formats f;
+  Layout l;
   Bench<CasterPorts> bench;
   explicit CasterSetup(const Point& point)
-      : f(dmvr::load_formats(dmvr::config_file(point.config))), bench(kUnit, point) {
+      : f(dmvr::load_formats(dmvr::config_file(point.config))),
+        l(f, point.ray_bits, point.slots),
+        bench(kUnit, point) {
     bench.dut->seed_write(false, 0, 0);
     bench.dut->drive(false, true, false, 0, false, 0, 0);
     bench.dut->reset();
@@ -556,7 +672,8 @@ struct CasterSetup {
   }
 };
 
-// Random frames, plain, with stalls, with stops and skips.
+// Random frames, plain, with stalls, with stops and skips; with slots, RAY_SLOTS from 0 (one
+// slot) to more than RaySlots (all of them).
 TEST_P(CasterPoint, RandomFrames) {
   const Point& point = GetParam();
   CasterSetup s(point);
@@ -576,9 +693,13 @@ TEST_P(CasterPoint, RandomFrames) {
       case 2: t = {30, 3, 3, 3}; break;
       default: t = {0, 1, 5, 5}; break;
     }
-    beats += run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, t).beats;
+    unsigned ray_slots = point.slots;
+    if (point.slots > 1 && i % 3 != 0) {
+      ray_slots = s.bench.rng.below(point.slots + 3);
+    }
+    beats += run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, ray_slots, t).beats;
     ++frames;
-    const Expectation e(r);
+    const Expectation e(r, s.l, 1);
     rays += e.ray_count();
     hits += e.hits();
   }
@@ -596,7 +717,8 @@ TEST_P(CasterPoint, Scenes) {
   for (const char* file : {"volume_neghip_persp.json", "volume_headmr_parallel.json",
                            "default.json"}) {
     const FrameRegisters r = scene_regs(file, s.f, size, size - 3);
-    const FrameLog plain = run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, Traffic{});
+    const FrameLog plain =
+        run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, point.slots, Traffic{});
     std::cout << "[dmvr] " << s.bench.label << " " << file << " " << r.width << "x" << r.height
               << ": " << plain.beats << " beats in " << plain.cycles << " cycles ("
               << static_cast<double>(plain.beats) / static_cast<double>(plain.cycles)
@@ -606,7 +728,7 @@ TEST_P(CasterPoint, Scenes) {
     t.stop_percent = 2;
     t.skip_percent = 2;
     t.other_percent = 2;
-    run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, t);
+    run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, point.slots, t);
   }
 }
 

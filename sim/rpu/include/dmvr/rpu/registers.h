@@ -41,6 +41,7 @@ namespace dmvr::rpu {
   X(REG_INTERVAL_RGBA, 59) \
   X(REG_TABLE_DATA, 67) \
   X(REG_TABLE_WRITE, 68) \
+  X(REG_RAY_SLOTS, 69) \
   X(REG_CYCLES, 80) \
   X(REG_SAMPLES, 81) \
   X(REG_RAYS, 82) \
@@ -51,6 +52,7 @@ namespace dmvr::rpu {
   X(REG_ISSUED, 94) \
   X(REG_IDLES, 95) \
   X(NUM_REGS, 103) \
+  X(RAY_SLOTS_MAX, 32) \
   X(MODE_MIP, 0) \
   X(MODE_SHADE, 1) \
   X(MODE_INTERVALS, 2) \
@@ -92,10 +94,11 @@ struct RegisterWrite {
   std::uint64_t value = 0;
 };
 
-// Everything the host writes before a frame's start, in order: the frame registers, then every
-// table entry (REG_TABLE_DATA, then REG_TABLE_WRITE with index | table << 24). Signed values
-// are written in two's complement; the hardware takes each register's low bits.
-std::vector<RegisterWrite> frame_program(const FrameRegisters& regs);
+// Everything the host writes before a frame's start, in order: the frame registers and
+// RAY_SLOTS (the rays in flight), then every table entry (REG_TABLE_DATA, then REG_TABLE_WRITE
+// with index | table << 24). Signed values are written in two's complement; the hardware takes
+// each register's low bits.
+std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, unsigned ray_slots);
 
 // A TF or interval entry as the hardware packs it: r, g, b (C + 1 bits each), a, LSB first.
 std::uint64_t pack_rgba(const TfEntry& e, const Formats& f);
