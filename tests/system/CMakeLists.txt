@@ -8,7 +8,12 @@ target_compile_definitions(dmvr_system_tests PRIVATE
   DMVR_ASSETS="${CMAKE_SOURCE_DIR}/assets"
   DMVR_SCRIPTS="${CMAKE_SOURCE_DIR}/scripts")
 add_dependencies(dmvr_system_tests dmvr)
-gtest_discover_tests(dmvr_system_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 600 LABELS system)
+# The SDRAM organisations' tests are the longest (cubic64's about 4.5 minutes): their cost makes
+# ctest start them early, beside the rest, instead of last and alone.
+gtest_discover_tests(dmvr_system_tests NO_PRETTY_VALUES TEST_FILTER "Organisations/RtlSdram.*"
+  PROPERTIES TIMEOUT 600 LABELS system COST 5000)
+gtest_discover_tests(dmvr_system_tests NO_PRETTY_VALUES TEST_FILTER "-Organisations/RtlSdram.*"
+  PROPERTIES TIMEOUT 600 LABELS system)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/vtk_check.cmake)
