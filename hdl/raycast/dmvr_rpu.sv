@@ -264,7 +264,8 @@ module dmvr_rpu #(
 
   dmvr_sample_address #(
     .RayBits(RayBits),
-    .TagBits(TagBits)
+    .TagBits(TagBits),
+    .RaySlots(RaySlots)
   ) u_sample_address (
     .clk_i      (clk_i),
     .rst_i      (rst_i),

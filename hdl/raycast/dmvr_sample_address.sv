@@ -1,4 +1,5 @@
-// dmvr_sample_address: sample positions to memory requests and interpolation beats, in order.
+// dmvr_sample_address: sample positions to memory requests and interpolation beats, each ray
+//   slot's in order (the compositing buffer of chapter 6: rays overtake each other).
 //   Latency   : L + 4 cycles from a sample in to its beat out, for a memory that answers L
 //               cycles after it takes the request (an empty beat: 3 cycles); one sample per
 //               cycle while 2^TagBits >= L + 2
@@ -21,29 +22,35 @@
 //   out_data_o, LSB first: w_x, w_y, w_z [W+1 each] (u(W+1).W, = (p_i mod 2^F) >> (F - W),
 //   so the top bit is 0), the eight words of the sample's response [8 x 32], ctl [CTL]
 //   unchanged.
-//   Beats leave in the order their samples came in, whatever order the responses take. For an
-//   empty beat only ctl is defined (the weights are those of its position bits, the words are
-//   whatever its slot held).
+//   The beats of one ray slot (ctl's ray mod RaySlots; all beats when RaySlots = 1) leave in the
+//   order they came in, whatever order the responses take; a beat of another ray slot whose
+//   words are there (or an empty beat, which waits for none) may pass them. For an empty beat
+//   only ctl is defined (the weights are those of its position bits, the words are whatever
+//   its slot held).
 //   outstanding_o [TagBits+1]: slots in use. wait_slot_o, wait_req_o [CountBits] (wrapping,
 //   reset 0): cycles in which a sample waited at the input for a free slot (every slot
 //   allocated), or for room in the request buffer (memory back-pressure).
 // Structure: smp_* enters an input skid buffer (so smp_ready_o is a flop). The reorder buffer
-//   has 2^TagBits slots, allocated in arrival order at the tail; a slot's index is the tag of
-//   its request. Taking a sample (when a slot is free, or the head frees one at this edge, and
-//   the request skid buffer has room) writes weights and ctl into the side RAM at the tail and
-//   puts {tag, base, level} into the request skid buffer (req_* is its output). A response
-//   writes its words into the word RAM at its tag and marks the slot filled; an empty beat's
-//   slot is filled when it is taken. The head slot, once filled, is read (both RAMs read
-//   asynchronously at the head: distributed RAM) into the output skid buffer whenever that has
-//   room, and freed. rsp_ready_o is 1: a response always has its slot.
+//   has 2^TagBits slots; a slot's index is the tag of its request. Taking a sample (when a slot
+//   is free, the lowest, or the one read out frees at this edge, and the request skid buffer
+//   has room) writes weights and ctl into the side RAM at that slot, puts {tag, base, level}
+//   into the request skid buffer (req_* is its output), and links the slot to the youngest
+//   slot in use of its ray slot (its predecessor). The slot stays reserved until its beat
+//   leaves (its credit): a taken sample always has room for its response and nothing
+//   deadlocks. A response writes its words into the word RAM at its tag and marks the slot
+//   filled; an empty beat's slot is filled when it is taken. A filled slot without a
+//   predecessor (round robin from the last one read out; a choice the output skid buffer
+//   refuses is held) is read (both RAMs read asynchronously: distributed RAM) into the output
+//   skid buffer whenever that has room, and freed, releasing its successor. rsp_ready_o is 1: a
+//   response always has its slot. A ray slot's consecutive rays are one chain, so a terminated
+//   ray's late beats still come before its slot's next ray (dmvr_composite drops them).
 //   A slot lives L + 2 cycles (taken, request out, L, filled, read out), hence the figure above.
-//   Yosys 0.23 (TagBits 4): xc7 maps both RAMs to RAM32M (49); xcv maps them to RAMB4 block RAM,
-//   absorbing head_q as a synchronous read address plus a write-to-read bypass (~290 FFs).
 `default_nettype none
 
 module dmvr_sample_address #(
   parameter  int unsigned RayBits   = 8,
   parameter  int unsigned TagBits   = 4,   // 2^TagBits reorder-buffer slots
+  parameter  int unsigned RaySlots  = 1,   // rays in flight (a power of 2): ctl's ray slot
   parameter  int unsigned CountBits = 32,  // wait_slot_o, wait_req_o
   // Derived, do not override: the stream widths.
   localparam int unsigned DimBits   = dmvr_fixed_pkg::DIM_BITS,
@@ -87,6 +94,10 @@ module dmvr_sample_address #(
   end
   if (RayBits < 1) begin : g_bad_ray_bits
     $error("dmvr_sample_address: RayBits must be >= 1");
+  end
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || RaySlots > (1 << RayBits)) begin
+      : g_bad_ray_slots
+    $error("dmvr_sample_address: RaySlots must be a power of 2, at most 2^RayBits");
   end
   if (CountBits < 1 || CountBits > 64) begin : g_bad_count_bits
     $error("dmvr_sample_address: CountBits must be 1..64");
@@ -137,57 +148,115 @@ module dmvr_sample_address #(
   assign in_empty = in_ctl[EmptyBit];
 
   // ---- Reorder buffer state (control: reset) ----
-  logic [TagBits-1:0] head_q, tail_q;
-  logic [TagBits:0]   count_q, count_d;
-  logic [Slots-1:0]   filled_q, filled_d;
+  // A slot's chain is its beat's ray slot (ctl's ray, low SlotBits bits): a chain's beats leave
+  // in arrival order, and a slot waits while its predecessor in the chain (pred_q) is in.
+  localparam int unsigned SlotBits = $clog2(RaySlots);
+  localparam int unsigned ChainW   = RaySlots > 1 ? SlotBits : 1;
+  logic [TagBits:0]   count_q;
+  logic [Slots-1:0]   used_q, filled_q, waits_q, youngest_q;
+  logic [Slots-1:0]   used_d, filled_d, waits_d, youngest_d, ready_slot;
+  logic [TagBits-1:0] pred_q [Slots];
+  logic [ChainW-1:0]  chain_q [Slots];
+  logic               hold_q;             // the output's choice, refused last cycle, holds
+  logic [TagBits-1:0] hold_idx_q, last_q;  // that choice; the slot read out last
   logic [CountBits-1:0] wait_slot_q, wait_req_q;
 
   logic               req_in_ready;      // the request skid buffer has room
   logic               out_in_ready;      // the output skid buffer has room
-  logic               full, head_ready, pop, slot_ok, take, send;
-  logic [TagBits-1:0] rsp_tag;
+  logic               head_ready, pop, any_free, slot_ok, take, send, has_pred, pred_pops;
+  logic [TagBits-1:0] rsp_tag, pick_idx, pop_idx, free_idx, take_idx, pred_idx;
+  logic [ChainW-1:0]  in_chain;
 
   assign rsp_tag    = rsp_data_i[0 +: TagBits];
-  assign full       = (count_q == (TagBits + 1)'(Slots));
-  assign head_ready = (count_q != '0) & filled_q[head_q];
+  assign in_chain   = RaySlots > 1 ? ChainW'(in_ctl[3 +: ChainW]) : '0;
+  assign head_ready = hold_q | (|ready_slot);
+  assign pop_idx    = hold_q ? hold_idx_q : pick_idx;
   assign pop        = head_ready & out_in_ready;
-  assign slot_ok    = ~full | pop;         // the head frees its slot at this edge
+  assign slot_ok    = any_free | pop;      // the slot read out frees at this edge
+  assign take_idx   = any_free ? free_idx : pop_idx;
   assign take       = in_valid & slot_ok & (in_empty | req_in_ready);
   assign send       = take & ~in_empty;
   assign in_ready   = slot_ok & (in_empty | req_in_ready);
   assign rsp_ready_o = 1'b1;
+  assign pred_pops  = pop & has_pred & pop_idx == pred_idx;
+
+  // The first slot after the last one read out that may leave (filled, nothing of its chain
+  // before it: round robin, so none waits for ever); the lowest free slot; the chain's
+  // youngest slot in use, the taken beat's predecessor.
+  always_comb begin
+    pick_idx = last_q;
+    free_idx = '0;
+    any_free = 1'b0;
+    pred_idx = '0;
+    has_pred = 1'b0;
+    for (int i = Slots; i >= 1; i--) begin  // the last match, the nearest after last_q, wins
+      if (ready_slot[TagBits'(last_q + TagBits'(i))]) pick_idx = TagBits'(last_q + TagBits'(i));
+    end
+    for (int i = Slots - 1; i >= 0; i--) begin
+      if (!used_q[i]) begin
+        free_idx = TagBits'(i);
+        any_free = 1'b1;
+      end
+    end
+    for (int i = 0; i < Slots; i++) begin
+      if (used_q[i] && youngest_q[i] && chain_q[i] == in_chain) begin
+        pred_idx = TagBits'(i);
+        has_pred = 1'b1;
+      end
+    end
+  end
 
   // Per slot, by priority: taken now (filled at once if empty), answered now, read out now.
   // (Written per slot: with variable-index assignments to filled_d in one always_comb, the
   // Yosys 0.23 xc7 netlist never set a filled bit while the RTL was right.)
-  for (genvar i = 0; i < Slots; i++) begin : g_filled
+  for (genvar i = 0; i < Slots; i++) begin : g_slot
+    logic taken, left;
+    assign taken         = take && take_idx == TagBits'(i);
+    assign left          = pop && pop_idx == TagBits'(i);
+    assign ready_slot[i] = used_q[i] && filled_q[i] && !waits_q[i];
     always_comb begin
-      if (take && tail_q == TagBits'(i)) filled_d[i] = in_empty;
+      used_d[i]     = taken || (used_q[i] && !left);
+      youngest_d[i] = taken || (youngest_q[i] && !(take && has_pred && pred_idx == TagBits'(i)));
+      if (taken) filled_d[i] = in_empty;
       else if (rsp_valid_i && rsp_tag == TagBits'(i)) filled_d[i] = 1'b1;
-      else if (pop && head_q == TagBits'(i)) filled_d[i] = 1'b0;
+      else if (left) filled_d[i] = 1'b0;
       else filled_d[i] = filled_q[i];
+      if (taken) waits_d[i] = has_pred && !pred_pops;
+      else waits_d[i] = waits_q[i] && !(pop && pop_idx == pred_q[i]);
     end
   end
-  assign count_d = count_q + (TagBits + 1)'(take) - (TagBits + 1)'(pop);
 
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
-      head_q      <= '0;
-      tail_q      <= '0;
       count_q     <= '0;
+      used_q      <= '0;
       filled_q    <= '0;
+      waits_q     <= '0;
+      youngest_q  <= '0;
+      hold_q      <= 1'b0;
+      last_q      <= '0;
       wait_slot_q <= '0;
       wait_req_q  <= '0;
     end else begin
-      if (pop) head_q <= head_q + TagBits'(1);
-      if (take) tail_q <= tail_q + TagBits'(1);
-      count_q  <= count_d;
-      filled_q <= filled_d;
+      count_q    <= count_q + (TagBits + 1)'(take) - (TagBits + 1)'(pop);
+      used_q     <= used_d;
+      filled_q   <= filled_d;
+      waits_q    <= waits_d;
+      youngest_q <= youngest_d;
+      hold_q     <= head_ready & ~out_in_ready;
+      if (pop) last_q <= pop_idx;
       if (in_valid && !slot_ok) begin
         wait_slot_q <= wait_slot_q + CountBits'(1);
       end else if (in_valid && !in_empty && !req_in_ready) begin
         wait_req_q <= wait_req_q + CountBits'(1);
       end
+    end
+  end
+  always_ff @(posedge clk_i) begin
+    hold_idx_q <= pop_idx;
+    if (take) begin
+      pred_q[take_idx]  <= pred_idx;
+      chain_q[take_idx] <= in_chain;
     end
   end
 
@@ -198,17 +267,17 @@ module dmvr_sample_address #(
   logic [8*WordBits-1:0]   head_words;
 
   always_ff @(posedge clk_i) begin
-    if (take) side_mem_q[tail_q] <= {in_ctl, in_weight};
+    if (take) side_mem_q[take_idx] <= {in_ctl, in_weight};
   end
   always_ff @(posedge clk_i) begin
     if (rsp_valid_i) word_mem_q[rsp_tag] <= rsp_data_i[TagBits +: 8 * WordBits];
   end
-  assign head_side  = side_mem_q[head_q];
-  assign head_words = word_mem_q[head_q];
+  assign head_side  = side_mem_q[pop_idx];
+  assign head_words = word_mem_q[pop_idx];
 
   // ---- Request skid buffer: req_* from flops ----
   logic [ReqWidth-1:0] req_d;
-  assign req_d = {LevelBits'(0), in_base, tail_q};
+  assign req_d = {LevelBits'(0), in_base, take_idx};
 
   dmvr_skid_buffer #(
     .Width(ReqWidth)
@@ -253,10 +322,8 @@ module dmvr_sample_address #(
             smp_valid_i && !smp_ready_o |=> smp_valid_i && $stable(smp_data_i));
   // rsp_ready_o is always 1, so a response is never held; it must name a slot that waits for
   // its words: allocated (between head and tail), not an empty beat's, not answered yet.
-  logic [TagBits-1:0] rsp_age;
-  assign rsp_age = rsp_tag - head_q;
   RspTag: assert property (@(posedge clk_i) disable iff (rst_i)
-            rsp_valid_i |-> (TagBits + 1)'(rsp_age) < count_q && !filled_q[rsp_tag]);
+            rsp_valid_i |-> used_q[rsp_tag] && !filled_q[rsp_tag]);
   // The unit's promises to its sinks.
   ReqHold: assert property (@(posedge clk_i) disable iff (rst_i)
              req_valid_o && !req_ready_i |=> req_valid_o && $stable(req_data_o));

@@ -3,8 +3,8 @@
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
 //   RTL options (--model rtl only): --ray-slots N, --memory ideal|sdram, --memory-latency N,
-//                --memory-reorder (ideal), --organisation cubic8|dimm4|cubic64|linear,
-//                --cas-latency 2|3,
+//                --memory-jitter N, --memory-reorder (ideal),
+//                --organisation cubic8|dimm4|cubic64|linear, --cas-latency 2|3,
 //                --bank-map linear|xy, --address-fifo N, --back-door, --word-cache (sdram),
 //                --seed N,
 //                --trace FILE.fst [--trace-window FIRST:END | --trace-pixel X,Y]
@@ -145,7 +145,7 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
 // The options of the rtl model, shared by render and compare.
 struct RtlArgs {
   std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
-  unsigned memory_latency = 8, cas_latency = 2;
+  unsigned memory_latency = 8, memory_jitter = 0, cas_latency = 2;
   unsigned ray_slots = dmvr::rpu::RtlOptions{}.ray_slots;
   unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
   bool memory_reorder = false, back_door = false, word_cache = false;
@@ -153,6 +153,7 @@ struct RtlArgs {
   std::string trace, trace_window, trace_pixel;
   CLI::Option* ray_slots_option = nullptr;
   CLI::Option* latency_option = nullptr;
+  CLI::Option* jitter_option = nullptr;
   CLI::Option* cas_option = nullptr;
   CLI::Option* organisation_option = nullptr;
   CLI::Option* bank_map_option = nullptr;
@@ -201,8 +202,13 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
   args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
                                         "rtl: ideal memory latency in cycles (default 8)")
                             ->check(CLI::Range(1u, 100000u));
+  args.jitter_option =
+      cmd->add_option("--memory-jitter", args.memory_jitter,
+                      "rtl: the ideal memory adds 0..N random cycles to each request's latency "
+                      "(default 0)")
+          ->check(CLI::Range(0u, 100000u));
   cmd->add_flag("--memory-reorder", args.memory_reorder,
-                "rtl: the ideal memory answers in random order");
+                "rtl: the ideal memory answers in random order (of the requests that are due)");
   cmd->add_option("--seed", args.seed, "rtl: seed of the memory order and initial values");
   cmd->add_option("--trace", args.trace, "rtl: write an FST waveform");
   cmd->add_option("--trace-window", args.trace_window,
@@ -230,7 +236,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                                   bool rtl_runs) {
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
                      !args.trace_pixel.empty() || args.memory_reorder ||
-                     args.latency_option->count() > 0 || args.ray_slots_option->count() > 0;
+                     args.latency_option->count() > 0 || args.jitter_option->count() > 0 ||
+                     args.ray_slots_option->count() > 0;
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
                            args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
@@ -240,8 +247,10 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
     throw dmvr::Error(
         "--ray-slots, --memory*, --organisation, --cas-latency, --bank-map, --address-fifo, "
         "--back-door, --word-cache and --trace* need the rtl model");
-  if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0))
-    throw dmvr::Error("--memory-latency and --memory-reorder are for --memory ideal");
+  if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0 ||
+                                 args.jitter_option->count() > 0))
+    throw dmvr::Error("--memory-latency, --memory-jitter and --memory-reorder are for --memory "
+                      "ideal");
   if (args.memory == "ideal" && sdram_given)
     throw dmvr::Error(
         "--organisation, --cas-latency, --bank-map, --address-fifo, --back-door and --word-cache "
@@ -255,6 +264,7 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   o.sdram = args.memory == "sdram";
   o.ray_slots = args.ray_slots;
   o.memory_latency = args.memory_latency;
+  o.memory_jitter = args.memory_jitter;
   o.memory_reorder = args.memory_reorder;
   o.cas_latency = args.cas_latency;
   for (const auto organisation : dmvr::rpu::rtl_organisations()) {

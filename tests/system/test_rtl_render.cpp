@@ -67,7 +67,8 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
           dmvr::rpu::RtlOptions options;
           options.config = config;
           options.memory_reorder = reorder;
-          options.memory_latency = reorder ? 12 : 3;
+          options.memory_latency = reorder ? 4 : 3;
+          options.memory_jitter = reorder ? 24 : 0;  // (no jitter: answered in order)
           options.ray_slots = ray_slots;
           const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
           ASSERT_TRUE(rtl.stats.hardware.has_value());
@@ -92,9 +93,10 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 }
 
 // The SDRAM voxel memory (dmvr_voxel_memory on simulated SDRAMs) changes time, never results:
-// every example scene equal to the fixed model in both configurations and every organisation in
-// RTL (each once with CAS latency 2, the linear bank map, full address FIFOs, one ray in flight
-// and the volume downloaded through the write port, once with 3, the xy map, but for the linear
+// every example scene equal to the fixed model in every organisation in RTL, the scenes taking
+// the configurations in turn (so each organisation sees both, and both variants: in one
+// configuration CAS latency 2, the linear bank map, full address FIFOs, one ray in flight and
+// the volume downloaded through the write port; in the other 3, the xy map, but for the linear
 // baseline, which has none, FIFOs of one word, the word caches, 8 rays in flight and the volume
 // loaded by the back door), with every SDRAM rule checked on the way.
 // One test per organisation, so that ctest runs them side by side (cubic64 takes longest).
@@ -102,52 +104,54 @@ class RtlSdram : public testing::TestWithParam<dmvr::MemoryOrganisation> {};
 
 TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
   const dmvr::MemoryOrganisation organisation = GetParam();
-  for (const std::string& config : dmvr::rpu::rtl_configs()) {
+  const std::vector<std::string> configs = dmvr::rpu::rtl_configs();
+  const std::vector<fs::path> scenes = example_scenes();
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const fs::path& scene_file = scenes[i];
+    const std::string& config = configs[i % configs.size()];
     const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
-    const bool first_config = config == dmvr::rpu::rtl_configs().front();
-    for (const fs::path& scene_file : example_scenes()) {
-      const auto [scene, volume, fixed] = reference(scene_file, formats);
-      const bool second = first_config == (organisation != dmvr::MemoryOrganisation::Cubic8);
-      SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
-                   dmvr::to_string(organisation));
-      dmvr::rpu::RtlOptions options;
-      options.config = config;
-      options.sdram = true;
-      options.organisation = organisation;
-      options.cas_latency = second ? 3 : 2;
-      options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
-      options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
-      options.word_cache = second;
-      options.back_door = second;
-      options.ray_slots = second ? 8 : 1;
-      const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
-      ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
-      const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-      std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
-      for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-        served += m.row_hits + m.cache_hits;
-        reads += m.cache_hits;
-        for (const std::uint64_t a : m.bank_accesses) reads += a;
-      }
-      std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
-                  "%.3f from a cache or an open row\n",
-                  scene_file.stem().c_str(), config.c_str(),
-                  dmvr::to_string(organisation).c_str(),
-                  static_cast<unsigned long long>(hw.cycles),
-                  static_cast<unsigned long long>(rtl.stats.samples),
-                  double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
-      EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
-      EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
-      EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
-      EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
-      EXPECT_EQ(hw.memory->load_cycles > 0, !second);
-      EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
-      using Organisation = dmvr::MemoryOrganisation;
-      EXPECT_EQ(hw.memory->memories.size(), organisation == Organisation::Dimm4     ? 4u
-                                            : organisation == Organisation::Cubic64 ? 64u
-                                                                                    : 8u);
-      EXPECT_GT(reads, 0u);
+    const bool first_config = i % configs.size() == 0;
+    const auto [scene, volume, fixed] = reference(scene_file, formats);
+    const bool second = first_config == (organisation != dmvr::MemoryOrganisation::Cubic8);
+    SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sdram " +
+                 dmvr::to_string(organisation));
+    dmvr::rpu::RtlOptions options;
+    options.config = config;
+    options.sdram = true;
+    options.organisation = organisation;
+    options.cas_latency = second ? 3 : 2;
+    options.xy_bank_map = second && organisation != dmvr::MemoryOrganisation::Linear;
+    options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
+    options.word_cache = second;
+    options.back_door = second;
+    options.ray_slots = second ? 8 : 1;
+    const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
+    ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
+    const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+    std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
+    for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
+      served += m.row_hits + m.cache_hits;
+      reads += m.cache_hits;
+      for (const std::uint64_t a : m.bank_accesses) reads += a;
     }
+    std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
+                "%.3f from a cache or an open row\n",
+                scene_file.stem().c_str(), config.c_str(),
+                dmvr::to_string(organisation).c_str(),
+                static_cast<unsigned long long>(hw.cycles),
+                static_cast<unsigned long long>(rtl.stats.samples),
+                double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
+    EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+    EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+    EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+    EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+    EXPECT_EQ(hw.memory->load_cycles > 0, !second);
+    EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
+    using Organisation = dmvr::MemoryOrganisation;
+    EXPECT_EQ(hw.memory->memories.size(), organisation == Organisation::Dimm4     ? 4u
+                                          : organisation == Organisation::Cubic64 ? 64u
+                                                                                  : 8u);
+    EXPECT_GT(reads, 0u);
   }
 }
 
@@ -333,6 +337,9 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model fixed --ray-slots 4 -o " + out, "need the rtl model"},
       {"render " + scene + " --model rtl --memory sdram --memory-reorder -o " + out,
        "are for --memory ideal"},
+      {"render " + scene + " --model rtl --memory sdram --memory-jitter 4 -o " + out,
+       "are for --memory ideal"},
+      {"render " + scene + " --model fixed --memory-jitter 4 -o " + out, "need the rtl model"},
       {"render " + scene + " --model rtl --cas-latency 3 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --address-fifo 2 -o " + out, "are for --memory sdram"},
       {"render " + scene + " --model rtl --back-door -o " + out, "are for --memory sdram"},
@@ -358,6 +365,7 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
         "render " + scene + " --model rtl --memory sdram --organisation cubic16 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 0 -o " + out,
         "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out,
+        "render " + scene + " --model rtl --memory-jitter 100001 -o " + out,
         "render " + scene + " --model rtl --ray-slots 0 -o " + out,
         "render " + scene + " --model rtl --ray-slots 33 -o " + out}) {
     SCOPED_TRACE(args);

@@ -183,6 +183,7 @@ void with_memory(const VoxelMemory& voxels, const RtlOptions& options, F&& f) {
   if (!options.sdram) {
     sim::IdealMemoryConfig config;
     config.latency = options.memory_latency;
+    config.jitter = options.memory_jitter;
     config.reorder = options.memory_reorder;
     sim::IdealMemory memory(voxels, config, rng);
     f(memory);

@@ -25,7 +25,10 @@ dmvr_add_synth(dmvr_sdram_ctrl TOP dmvr_sdram_ctrl PARAMS DataBits=32 SOURCES ${
 
 # dmvr_voxel_memory: cubic8 (eight controllers), dimm4 (four, 64 bits), cubic64 (64) and the
 # linear baseline (eight), verilated in sim/mem for the dmvr program too; the Yosys xc7 netlists
-# and the synthesis for xc7 and xcv of all but cubic64.
+# of cubic8 and dimm4 (cubic64's and the linear baseline's, the largest, would cost CI more than
+# they add: the same RTL but for the organisation's address and lane logic), and the synthesis
+# for xc7 of all but cubic64 (cubic8, the RPU's, for xcv too: the other two's Virtex figures are
+# in docs/memory.md, and each took CI a minute).
 set(voxel_memory_defs)
 set(voxel_memory_libs dmvr_rtl_voxel_memory)
 if(DMVR_NETLIST_TESTS)
@@ -33,8 +36,6 @@ if(DMVR_NETLIST_TESTS)
     NETLIST xc7 PARAMS DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
   dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_dimm4_netlist
     NETLIST xc7 PARAMS Organisation=1 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
-  dmvr_verilate(dmvr_rtl_mem TOP dmvr_voxel_memory PREFIX Vdmvr_voxel_memory_linear_netlist
-    NETLIST xc7 PARAMS Organisation=3 DimBits=12 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
   set(voxel_memory_defs DMVR_NETLIST)
   list(APPEND voxel_memory_libs dmvr_rtl_mem)
 endif()
@@ -45,9 +46,9 @@ target_include_directories(test_dmvr_voxel_memory PRIVATE ${CMAKE_SOURCE_DIR}/te
 dmvr_add_synth(dmvr_voxel_memory TOP dmvr_voxel_memory PARAMS DimBits=12
   SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 dmvr_add_synth(dmvr_voxel_memory_dimm4 TOP dmvr_voxel_memory PARAMS Organisation=1 DimBits=12
-  SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+  FAMILIES xc7 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 dmvr_add_synth(dmvr_voxel_memory_linear TOP dmvr_voxel_memory PARAMS Organisation=3 DimBits=12
-  SOURCES ${DMVR_VOXEL_MEMORY_HDL})
+  FAMILIES xc7 SOURCES ${DMVR_VOXEL_MEMORY_HDL})
 # cubic64 has eight times cubic8's logic: its synthesis takes 8 minutes and 1.9 GB per family, so
 # it runs only when asked for (docs/memory.md has its figures), and its netlist not at all.
 option(DMVR_SYNTH_CUBIC64 "also synthesise dmvr_voxel_memory in cubic64 (ctest -L synth)" OFF)

@@ -8,8 +8,10 @@
 // tags, in CAS latency 2 and 3, both bank maps, address FIFO limits of 1, 3 and 8 words and
 // with and without the word caches (their hits exactly a reference cache's), at volume sizes
 // odd and even (the linear baseline's samples in one to four passes), in every organisation,
-// and on the Yosys xc7 netlists of cubic8, dimm4 and linear (cubic64's, eight times their logic,
-// would double the suite's build).
+// and on the Yosys xc7 netlists of cubic8 and dimm4 (cubic64's, eight times their logic, would
+// double the suite's build, and the linear baseline's costs CI more than its address logic
+// adds), those under the busiest traffic only (request idles and response stalls of 10 % and
+// 90 %: the netlists simulate about 20 times more slowly).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,7 +31,6 @@
 #ifdef DMVR_NETLIST
 #include "Vdmvr_voxel_memory_netlist.h"
 #include "Vdmvr_voxel_memory_dimm4_netlist.h"
-#include "Vdmvr_voxel_memory_linear_netlist.h"
 #endif
 #include "dmvr/fixed/sample_address.h"
 #include "dmvr/harness/random.h"
@@ -168,7 +169,8 @@ Result run(const std::string& name, const Case& c, const dmvr::sim::TrafficProfi
     const dmvr::sim::SdramCounters& sdram = memory.sdram(m).counters();
     EXPECT_EQ(counters.row_misses[m], sdram.activates) << "memory " << m;
     EXPECT_GT(counters.refreshes[m], 0u) << "memory " << m;
-    EXPECT_GE(counters.refresh_cycles[m], config.timing.t_rfc * counters.refreshes[m])
+    // Every refresh but the last has had its tRFC; the last may be in it when the run stops.
+    EXPECT_GE(counters.refresh_cycles[m], config.timing.t_rfc * (counters.refreshes[m] - 1))
         << "memory " << m;
     EXPECT_LT(counters.stall_cycles[m], memory.cycle()) << "memory " << m;
     EXPECT_EQ(sdram.unwritten_reads, 0u) << "memory " << m;
@@ -199,15 +201,16 @@ constexpr Point point(const char* name) {
   return {name, organisation, &run<V, organisation>};
 }
 
-const std::vector<Point> kPoints = {
+const std::vector<Point> kRtlPoints = {
     point<Vdmvr_voxel_memory, MemoryOrganisation::Cubic8>("rtl"),
     point<Vdmvr_voxel_memory_dimm4, MemoryOrganisation::Dimm4>("rtl_dimm4"),
     point<Vdmvr_voxel_memory_cubic64, MemoryOrganisation::Cubic64>("rtl_cubic64"),
     point<Vdmvr_voxel_memory_linear, MemoryOrganisation::Linear>("rtl_linear"),
+};
+const std::vector<Point> kNetlistPoints = {
 #ifdef DMVR_NETLIST
     point<Vdmvr_voxel_memory_netlist, MemoryOrganisation::Cubic8>("netlist"),
     point<Vdmvr_voxel_memory_dimm4_netlist, MemoryOrganisation::Dimm4>("netlist_dimm4"),
-    point<Vdmvr_voxel_memory_linear_netlist, MemoryOrganisation::Linear>("netlist_linear"),
 #endif
 };
 
@@ -224,9 +227,9 @@ const Case kLines16 = {"lines16_cl2_linear_walk_fifo2_cache", {15, 6, 4}, 2, Ban
 // Over 32 voxels in y and z: cubic64's samples cross blocks (of 32 voxels) on every axis, which
 // the cases above do only in x.
 const Case kTall = {"tall_cl2_xy_walk_cache", {9, 34, 35}, 2, BankMap::Xy, true, 8, true};
-std::vector<Point> points_of(MemoryOrganisation organisation) {
+std::vector<Point> points_of(const std::vector<Point>& all, MemoryOrganisation organisation) {
   std::vector<Point> points;
-  std::copy_if(kPoints.begin(), kPoints.end(), std::back_inserter(points),
+  std::copy_if(all.begin(), all.end(), std::back_inserter(points),
                [&](const Point& p) { return p.organisation == organisation; });
   return points;
 }
@@ -274,16 +277,25 @@ const std::vector<dmvr::sim::TrafficProfile> kTraffic = {dmvr::unit::kTrafficPro
                                                          dmvr::unit::kTrafficProfiles[4]};
 
 INSTANTIATE_TEST_SUITE_P(Mem, VoxelMemory,
-                         testing::Combine(testing::ValuesIn(kPoints), testing::ValuesIn(kCases),
+                         testing::Combine(testing::ValuesIn(kRtlPoints), testing::ValuesIn(kCases),
                                           testing::ValuesIn(kTraffic)),
                          dmvr::unit::ParamName());
 INSTANTIATE_TEST_SUITE_P(MemLinear, VoxelMemory,
-                         testing::Combine(testing::ValuesIn(points_of(MemoryOrganisation::Linear)),
+                         testing::Combine(testing::ValuesIn(points_of(kRtlPoints,
+                                                                      MemoryOrganisation::Linear)),
                                           testing::Values(kLines16), testing::ValuesIn(kTraffic)),
                          dmvr::unit::ParamName());
 INSTANTIATE_TEST_SUITE_P(MemCubic64, VoxelMemory,
-                         testing::Combine(testing::ValuesIn(points_of(MemoryOrganisation::Cubic64)),
+                         testing::Combine(testing::ValuesIn(points_of(kRtlPoints,
+                                                                      MemoryOrganisation::Cubic64)),
                                           testing::Values(kTall), testing::ValuesIn(kTraffic)),
                          dmvr::unit::ParamName());
+#ifdef DMVR_NETLIST
+INSTANTIATE_TEST_SUITE_P(MemNetlist, VoxelMemory,
+                         testing::Combine(testing::ValuesIn(kNetlistPoints),
+                                          testing::ValuesIn(kCases),
+                                          testing::Values(dmvr::unit::kTrafficProfiles[4])),
+                         dmvr::unit::ParamName());
+#endif
 
 }  // namespace

@@ -1,6 +1,6 @@
 # dmvr_composite (hdl/raycast/dmvr_composite.sv): verilated in the default and narrow
-# configurations and with 8 ray slots (default), its Yosys xc7 netlists (default, and 8 ray
-# slots), the unit test and synthesis for xc7 and xcv.
+# configurations and with 8 ray slots (default), its Yosys xc7 netlist of 8 ray slots (the
+# general case), the unit test and synthesis for xc7 and xcv.
 set(composite_src hdl/common/dmvr_skid_buffer.sv hdl/raycast/dmvr_composite.sv)
 set(composite_includes "")
 set(composite_models "")
@@ -20,9 +20,6 @@ string(APPEND composite_includes "#include \"Vdmvr_composite_slots.h\"\n")
 string(APPEND composite_includes "#include \"Vdmvr_composite_slots_dmvr_fixed_pkg.h\"\n")
 set(composite_defs)
 if(DMVR_NETLIST_TESTS)
-  dmvr_verilate(dmvr_rtl_raycast TOP dmvr_composite PREFIX Vdmvr_composite_netlist NETLIST xc7
-    SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${composite_src})
-  string(APPEND composite_includes "#include \"Vdmvr_composite_netlist.h\"\n")
   dmvr_verilate(dmvr_rtl_raycast TOP dmvr_composite PREFIX Vdmvr_composite_slots_netlist
     NETLIST xc7 PARAMS RaySlots=8 SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${composite_src})
   string(APPEND composite_includes "#include \"Vdmvr_composite_slots_netlist.h\"\n")

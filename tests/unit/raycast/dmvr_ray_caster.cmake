@@ -1,8 +1,8 @@
 # dmvr_ray_caster (hdl/raycast/dmvr_ray_caster.sv, with dmvr_rsqrt and dmvr_fifo_sync) against
 # dmvr::cast_ray() and dmvr::sample_position(): verilated in the default and narrow
-# configurations and with 8 ray slots, the Yosys xc7 netlists of the default one and of 8 ray
-# slots, the unit test (whole frames) and synthesis for xc7 and xcv. Variables are prefixed caster_; its own library
-# dmvr_rtl_caster.
+# configurations and with 8 ray slots, the Yosys xc7 netlist of 8 ray slots (one netlist: the
+# general case, which the test also runs with one slot in use), the unit test (whole frames) and
+# synthesis for xc7 and xcv. Variables are prefixed caster_; its own library dmvr_rtl_caster.
 set(caster_rtl hdl/common/dmvr_fifo_sync.sv hdl/raycast/dmvr_rsqrt.sv
   hdl/raycast/dmvr_ray_caster.sv)
 set(caster_includes "")
@@ -25,9 +25,6 @@ string(APPEND caster_includes "#include \"Vdmvr_ray_caster_slots_dmvr_fixed_pkg.
 set(caster_defs DMVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   DMVR_CASTER_SLOTS_RAY_BITS=${caster_slots_ray_bits})
 if(DMVR_NETLIST_TESTS)
-  dmvr_verilate(dmvr_rtl_caster TOP dmvr_ray_caster PREFIX Vdmvr_ray_caster_netlist NETLIST xc7
-    SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})
-  string(APPEND caster_includes "#include \"Vdmvr_ray_caster_netlist.h\"\n")
   dmvr_verilate(dmvr_rtl_caster TOP dmvr_ray_caster PREFIX Vdmvr_ray_caster_slots_netlist
     NETLIST xc7 PARAMS RaySlots=8 RayBits=${caster_slots_ray_bits}
     SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})

@@ -5,7 +5,7 @@
 // the ray's last sample. Random rays (lengths 0 via `empty`, 1, short and long; colours and
 // alphas from 0 to 1.0, opaque runs; terminated rays whose tail the caster cut short), frames
 // of ERT values from 0 to 2^Q, random source idles and sink stalls, in the default and narrow
-// configurations and on the Yosys xc7 netlists (one slot and 8). Every pixel beat is
+// configurations and on the Yosys xc7 netlist of 8 slots. Every pixel beat is
 // scoreboarded; stop_o and discarded_o, samples_o are compared with the model at every cycle
 // (stop_o and stop_ray_o one cycle after the terminating sample is taken, the counters counting
 // the beats taken so far).
@@ -128,9 +128,6 @@ const std::vector<Point> kPoints = {
      &make<Vdmvr_composite_slots>, 8},
 #ifdef DMVR_NETLIST
     // The netlist has no package: it is the default configuration's RTL.
-    {"netlist_xc7_default", "default",
-     &dmvr::sim::package_formats<Vdmvr_composite_default_dmvr_fixed_pkg>,
-     &make<Vdmvr_composite_netlist>, 1},
     {"netlist_xc7_slots8", "default",
      &dmvr::sim::package_formats<Vdmvr_composite_default_dmvr_fixed_pkg>,
      &make<Vdmvr_composite_slots_netlist>, 8},

@@ -10,7 +10,7 @@
 // axis-aligned rays, origins on the box faces and edges, rays that miss, 1x1 and odd sizes, the
 // largest volume and coordinates). Default and narrow configurations, 8 ray slots (rays in
 // flight interleaved: each beat checked against the ray in its slot, pulses also for rays in
-// other slots) and the Yosys xc7 netlists (one slot and 8).
+// other slots) and the Yosys xc7 netlist of 8 slots (which also runs with RAY_SLOTS 1).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -234,8 +234,6 @@ const std::vector<Point> kPoints = {
      &make<Vdmvr_ray_caster_slots>,
      &dmvr::sim::package_formats<Vdmvr_ray_caster_slots_dmvr_fixed_pkg>},
 #ifdef DMVR_NETLIST
-    {"netlist_xc7_default", "default", 8, 1, 12, &make<Vdmvr_ray_caster_netlist>,
-     &dmvr::sim::package_formats<Vdmvr_ray_caster_default_dmvr_fixed_pkg>},
     {"netlist_xc7_slots8", "default", DMVR_CASTER_SLOTS_RAY_BITS, 8, 12,
      &make<Vdmvr_ray_caster_slots_netlist>,
      &dmvr::sim::package_formats<Vdmvr_ray_caster_default_dmvr_fixed_pkg>},

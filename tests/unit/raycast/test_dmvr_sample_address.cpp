@@ -2,24 +2,29 @@
 // and the fixed model's neighbour read dmvr::VoxelMemory::read_neighbours(neighbour_box())
 // (cpp_model/include/dmvr/fixed/sample_address.h, pipeline.h) for the words, driven by the
 // ideal memory (sim/harness/include/dmvr/harness/ideal_memory.h) with fixed and random
-// latency, in-order and reordered responses, response gaps and request back-pressure.
-// Checked: every out beat, in input order, equals {weights of address_sample(p), the eight
-// clamped words of its neighbourhood, ctl} (an empty beat: ctl only, its other fields are
-// don't care); every request, in order, carries the model's base voxel, level 0 and the tag of
-// its slot (slots are allocated in arrival order, empty beats included: sample k has slot
-// k mod 2^TagBits). Positions: random in [0, (n - 1)·2^F], 0, the largest (2^DIM_BITS - 1)·2^F
-// (volumes with one axis of 2^DIM_BITS voxels, in turn), exact voxel positions, fractions just
-// below 1 and at weight boundaries; axes of 1 voxel; random ctl and empty beats; random source
-// idles and sink stalls (unit_test.h). Default and narrow configurations and the Yosys xc7
-// netlist of the default one.
+// latency, in-order, random and adversarial (youngest first) response orders, response gaps
+// and request back-pressure.
+// Checked, as a property of the compositing buffer: every out beat equals {weights of
+// address_sample(p), the eight clamped words of its neighbourhood, ctl} (an empty beat: ctl
+// only, its other fields are don't care), each ray slot's beats (ctl's ray mod RaySlots) in
+// their input order, none lost or duplicated (with one ray slot: all beats in input order);
+// every request, in order, carries the model's base voxel, level 0 and a tag that no request
+// still unanswered has. Positions: random in [0, (n - 1)·2^F], 0, the largest
+// (2^DIM_BITS - 1)·2^F (volumes with one axis of 2^DIM_BITS voxels, in turn), exact voxel
+// positions, fractions just below 1 and at weight boundaries; axes of 1 voxel; random ctl and
+// empty beats; random source idles and sink stalls (unit_test.h). Default and narrow
+// configurations, 1 and 8 ray slots, and the Yosys xc7 netlist of the default configuration
+// with 8 ray slots.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <iostream>
 #include <memory>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -109,15 +114,20 @@ Bits from_port(const Port& port, unsigned width) {
 
 // The stream formats of one configuration (the module header's layout).
 struct Layout {
-  Layout(const Formats& formats, unsigned tag_bits)
+  Layout(const Formats& formats, unsigned tag_bits, unsigned rays)
       : f(formats), dim(static_cast<unsigned>(f.dim_bits)),
         frac(static_cast<unsigned>(f.pos_frac)), w(static_cast<unsigned>(f.weight_bits)),
-        px(dim + frac), tag(tag_bits), slots(1u << tag_bits) {}
+        px(dim + frac), tag(tag_bits), slots(1u << tag_bits), ray_slots(rays) {}
   unsigned smp_width() const { return 3 * px + kCtlWidth; }
   unsigned out_width() const { return 3 * (w + 1) + 8 * 32 + kCtlWidth; }
+  // The ray slot of a beat: the low bits of ctl's ray (bits 3 up).
+  unsigned ray_slot(std::uint64_t ctl) const {
+    return static_cast<unsigned>((ctl >> 3) & (ray_slots - 1));
+  }
   Formats f;
   unsigned dim, frac, w, px;
   unsigned tag, slots;  // TagBits, 2^TagBits
+  unsigned ray_slots;   // RaySlots
 };
 
 struct Sample {
@@ -318,7 +328,8 @@ std::unique_ptr<AddrPorts> make(const std::string& name, std::uint64_t seed) {
 struct Point {
   const char* name;
   const char* config;
-  unsigned tag_bits;  // the model's TagBits
+  unsigned tag_bits;   // the model's TagBits
+  unsigned ray_slots;  // and RaySlots
   unsigned beats;  // per random run (the netlist simulates more slowly)
   Formats (*built)();
   std::unique_ptr<AddrPorts> (*make)(const std::string& name, std::uint64_t seed);
@@ -326,14 +337,14 @@ struct Point {
 
 void PrintTo(const Point& point, std::ostream* os) { *os << point.name; }
 
-#define DMVR_SAMPLE_ADDRESS_POINT(name, config, tag_bits, cls)                          \
-  {"rtl_" #name, #config, tag_bits, 4000, &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>, \
-   &make<cls>},
+#define DMVR_SAMPLE_ADDRESS_POINT(name, config, tag_bits, ray_slots, cls)                   \
+  {"rtl_" #name,  #config, tag_bits, ray_slots, 4000,                                       \
+   &dmvr::sim::package_formats<cls##_dmvr_fixed_pkg>, &make<cls>},
 const std::vector<Point> kPoints = {
     DMVR_SAMPLE_ADDRESS_MODELS(DMVR_SAMPLE_ADDRESS_POINT)
 #ifdef DMVR_NETLIST
-    // The netlist has no package: it is the default configuration's RTL.
-    {"netlist_xc7_default", "default", 4, 1500,
+    // The netlist has no package: it is the default configuration's RTL, with 8 ray slots.
+    {"netlist_xc7_default_slots8", "default", 4, 8, 1500,
      &dmvr::sim::package_formats<Vdmvr_sample_address_default_dmvr_fixed_pkg>,
      &make<Vdmvr_sample_address_netlist>},
 #endif
@@ -341,7 +352,8 @@ const std::vector<Point> kPoints = {
 #undef DMVR_SAMPLE_ADDRESS_POINT
 
 Layout layout(const Point& point) {
-  return Layout(dmvr::load_formats(dmvr::config_file(point.config)), point.tag_bits);
+  return Layout(dmvr::load_formats(dmvr::config_file(point.config)), point.tag_bits,
+                point.ray_slots);
 }
 
 // Memory behaviours of the sweep.
@@ -357,6 +369,7 @@ const std::vector<MemoryProfile> kMemoryProfiles = {
     {"mem_lat12_jit4_reorder_gap30", {12, 4, true, 64, 30}},
     {"mem_lat30_jit30_reorder", {30, 30, true, 64, 0}},
     {"mem_lat2_jit6_reorder_max3", {2, 6, true, 3, 20}},
+    {"mem_lat2_jit40_youngest_first", {2, 40, true, 64, 0, true}},
 };
 
 // What a run saw beyond the stream log.
@@ -365,10 +378,13 @@ struct RunLog {
   std::uint64_t requests = 0;
   std::uint64_t wait_slot = 0, wait_req = 0;
   std::uint64_t max_outstanding = 0;  // the unit's outstanding_o
+  std::uint64_t overtakes = 0;        // out beats that left before an older beat
 };
 
-// The samples through the dut and the memory: every out beat and every request compared with
-// the model, in order; then 4 drained cycles in which nothing more comes out.
+// The samples through the dut and the memory: every out beat compared with the model, in
+// order per ray slot (with one ray slot: in input order), and every request, in order, its tag
+// unused by the requests not answered yet; then 4 drained cycles in which nothing more comes
+// out.
 RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
            const dmvr::VoxelMemory& voxels, const std::vector<Sample>& samples,
            const TrafficProfile& profile, const IdealMemoryConfig& mem_config,
@@ -376,7 +392,14 @@ RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
   dmvr::sim::StreamSource source(rng, profile.idle_percent);
   dmvr::sim::StreamSink sink(rng, profile.stall_percent);
   IdealMemory memory(voxels, mem_config, rng);
-  dmvr::sim::Scoreboard<Result> scoreboard(label, format);
+  // Per ray slot: the beats to come, and their input indices (to see overtaking).
+  std::vector<dmvr::sim::Scoreboard<Result>> scoreboards;
+  for (unsigned c = 0; c < l.ray_slots; ++c) {
+    scoreboards.emplace_back(label + " ray slot " + std::to_string(c), format);
+  }
+  std::vector<std::deque<std::size_t>> indices(l.ray_slots);
+  std::set<std::size_t> inside;  // input indices of the beats taken and not out yet
+  std::size_t matched = 0;
   dmvr::sim::Scoreboard<MemRequest> requests(label + " mem_req", format_req);
   dmvr::sim::Watchdog watchdog(label, kWatchdogCycles);
   for (std::size_t i = 0; i < samples.size(); ++i) source.push(i);
@@ -387,8 +410,8 @@ RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
   dut.drive(false, idle, false, false, l.tag, 0, junk, false);
   dut.reset();
   memory.reset();
-  std::uint64_t taken = 0;
-  while (scoreboard.matched() < samples.size()) {
+  std::set<std::uint64_t> unanswered;  // tags of the requests the memory has not answered
+  while (matched < samples.size()) {
     if (script) script(dut.cycle(), sink);
     const bool in_valid = source.valid();
     const std::size_t index = static_cast<std::size_t>(source.data());
@@ -411,14 +434,14 @@ RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
     log.in_stalls += smp_ready ? 0 : 1;
     if (source.edge(smp_ready)) {
       const Sample& s = samples[index];
-      scoreboard.expect(expected(l, voxels, s));
+      scoreboards[l.ray_slot(s.ctl)].expect(expected(l, voxels, s));
+      indices[l.ray_slot(s.ctl)].push_back(index);
+      inside.insert(index);
       if (!s.empty()) {
-        MemRequest r;
-        r.tag = taken % l.slots;
+        MemRequest r;  // tag 0: checked apart
         r.base = dmvr::address_sample(s.pos, l.f).base;
         requests.expect(r);
       }
-      ++taken;
       log.in_at.push_back(dut.cycle());
       moved = true;
     }
@@ -426,14 +449,35 @@ RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
     MemRequest req;
     if (req_fire) {
       req = dut.req(l.tag, l.dim);
-      requests.observe(req, dut.cycle());
+      if (!unanswered.insert(req.tag).second) {
+        dmvr::sim::fail(label, dut.cycle(),
+                        "mem_req tag " + std::to_string(req.tag) + " is already unanswered");
+      }
+      MemRequest untagged = req;
+      untagged.tag = 0;
+      requests.observe(untagged, dut.cycle());
       moved = true;
     }
     const bool rsp_fire = rsp_valid && rsp_ready;
+    if (rsp_fire) unanswered.erase(rsp_tag);
     moved |= rsp_fire;
     memory.step(req_fire, req.tag, req.base, rsp_fire);
     if (sink.edge(out_valid)) {
-      scoreboard.observe(decode(l, dut.out_data(l.out_width())), dut.cycle());
+      const Result out = decode(l, dut.out_data(l.out_width()));
+      const unsigned c = l.ray_slot(out.ctl);
+      scoreboards[c].observe(out, dut.cycle());  // fails on a beat not due in its ray slot
+      const std::size_t in_index = indices[c].front();
+      indices[c].pop_front();
+      if (in_index != *inside.begin()) {
+        ++run.overtakes;
+        if (l.ray_slots == 1) {  // (another ray slot's beats are its scoreboard's)
+          dmvr::sim::fail(label, dut.cycle(),
+                          "input beat " + std::to_string(in_index) + " passed input beat " +
+                              std::to_string(*inside.begin()));
+        }
+      }
+      inside.erase(in_index);
+      ++matched;
       log.out_at.push_back(dut.cycle());
       moved = true;
     }
@@ -448,7 +492,7 @@ RunLog run(AddrPorts& dut, const std::string& label, Rng& rng, const Layout& l,
     dmvr::sim::check_port(label, dut.cycle(), "outstanding_o (drained)", dut.outstanding(), 0);
     dut.tick();
   }
-  scoreboard.finish(dut.cycle());
+  for (const auto& scoreboard : scoreboards) scoreboard.finish(dut.cycle());
   requests.finish(dut.cycle());
   if (source.pending() != 0) {
     dmvr::sim::fail(label, dut.cycle(),
@@ -541,7 +585,9 @@ TEST_P(SampleAddressPoint, FullThroughput) {
   const Vec3i dims = {5, 7, 3};
   Volume volume(dims, bench.rng);
   const unsigned beats = 600;
-  std::vector<Sample> samples = random_samples(bench.rng, l, dims, beats, 10);
+  // (With several ray slots an empty beat may pass the samples before it.)
+  std::vector<Sample> samples = random_samples(bench.rng, l, dims, beats,
+                                               l.ray_slots == 1 ? 10 : 0);
   samples.front().ctl &= ~kEmptyBit;  // the latency is that of a sample
   if (l.slots < 3) GTEST_SKIP() << "no memory latency >= 1 gives full throughput with 2 slots";
   const unsigned latency = l.slots - 2;
@@ -616,6 +662,37 @@ TEST_P(SampleAddressPoint, RequestBackPressure) {
   if (l.slots > 4) {
     EXPECT_GT(r.wait_req, 50u);
   }
+}
+
+// Slow responses answered youngest first: with several ray slots, beats of other slots pass a
+// beat whose words are late, and the same beats spread over the ray slots take fewer cycles
+// than in one slot (where they leave in input order). Printed.
+TEST_P(SampleAddressPoint, RaySlotsOvertakeSlowResponses) {
+  const Point& point = GetParam();
+  const Layout l = layout(point);
+  if (l.ray_slots == 1) GTEST_SKIP() << "one ray slot: beats leave in input order";
+  Bench<AddrPorts> bench(kUnit, point);
+  const Vec3i dims = {5, 7, 3};
+  Volume volume(dims, bench.rng);
+  const IdealMemoryConfig slow = {2, 40, true, 64, 0, true};
+  std::vector<Sample> spread = random_samples(bench.rng, l, dims, 800, 0);
+  std::vector<Sample> one_slot = spread;
+  for (std::size_t i = 0; i < spread.size(); ++i) {
+    spread[i].ctl = (spread[i].ctl & ~(std::uint64_t{l.ray_slots - 1} << 3)) |
+                    (i % l.ray_slots) << 3;
+    one_slot[i].ctl &= ~(std::uint64_t{l.ray_slots - 1} << 3);
+  }
+  const RunLog a = run(*bench.dut, bench.label, bench.rng, l, volume.memory, one_slot,
+                       {"none", 0, 0}, slow);
+  const RunLog b = run(*bench.dut, bench.label, bench.rng, l, volume.memory, spread,
+                       {"none", 0, 0}, slow);
+  const auto cycles = [](const RunLog& r) { return r.log.out_at.back() - r.log.in_at.front(); };
+  std::cout << bench.label << ": 800 beats, youngest-first memory: one ray slot " << cycles(a)
+            << " cycles, " << l.ray_slots << " ray slots " << cycles(b) << " cycles ("
+            << b.overtakes << " beats passed an older one)\n";
+  EXPECT_EQ(a.overtakes, 0u);
+  EXPECT_GT(b.overtakes, 100u);
+  EXPECT_LT(cycles(b) * 10, cycles(a) * 9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sweep, SampleAddressPoint, ::testing::ValuesIn(kPoints), ParamName());

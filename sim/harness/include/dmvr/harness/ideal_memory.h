@@ -19,7 +19,8 @@
 // earliest, j uniform in [0, jitter] per request (latency >= 1; latency 1: the response is
 // valid in the cycle after the request moved). In order (reorder = false): responses leave in
 // request order, so a slow request holds back the ones behind it. Reordered: when no response is
-// presented, one of the requests that are due is picked at random. gap_percent: in a cycle where
+// presented, one of the requests that are due is picked at random, or with youngest_first the
+// one taken last (adversarial: the oldest waits while younger ones keep coming). gap_percent: in a cycle where
 // a response could be presented, the chance that none is (a random response gap).
 // max_outstanding: req_ready() is low while that many requests are taken and not answered.
 // Counters: requests, responses, the largest number outstanding after any edge.
@@ -47,6 +48,7 @@ struct IdealMemoryConfig {
   bool reorder = false;            // responses in random order instead of request order
   unsigned max_outstanding = 64;   // req_ready() low at this many outstanding, >= 1
   unsigned gap_percent = 0;        // chance of no response in a cycle that could have one
+  bool youngest_first = false;     // reordered: the youngest due request first, not a random one
 };
 
 class IdealMemory {
@@ -130,7 +132,9 @@ class IdealMemory {
       if (pending_[i].due <= now_) due.push_back(i);
     }
     if (due.empty()) return;
-    presented_ = static_cast<long>(due[rng_.below(static_cast<std::uint32_t>(due.size()))]);
+    presented_ = static_cast<long>(
+        config_.youngest_first ? due.back()
+                               : due[rng_.below(static_cast<std::uint32_t>(due.size()))]);
   }
 
   const dmvr::VoxelMemory& voxels_;

@@ -25,6 +25,7 @@ struct RtlOptions {
   std::string config = "default";  // must be one of rtl_configs(); `formats` must be its widths
   bool sdram = false;              // dmvr_voxel_memory on simulated SDRAMs, else the ideal one
   unsigned memory_latency = 8;     // ideal memory: cycles from request to response, >= 1
+  unsigned memory_jitter = 0;      // ideal memory: 0..jitter random extra cycles per request
   bool memory_reorder = false;     // ideal memory: responses in random order
   MemoryOrganisation organisation = MemoryOrganisation::Cubic8;  // sdram: rtl_organisations()
   unsigned cas_latency = 2;        // sdram: 2 or 3
