@@ -163,15 +163,15 @@ module dmvr_sample_address #(
 
   logic               req_in_ready;      // the request skid buffer has room
   logic               out_in_ready;      // the output skid buffer has room
-  logic               head_ready, pop, any_free, slot_ok, take, send, has_pred, pred_pops;
+  logic               any_ready, pop, any_free, slot_ok, take, send, has_pred, pred_pops;
   logic [TagBits-1:0] rsp_tag, pick_idx, pop_idx, free_idx, take_idx, pred_idx;
   logic [ChainW-1:0]  in_chain;
 
   assign rsp_tag    = rsp_data_i[0 +: TagBits];
   assign in_chain   = RaySlots > 1 ? ChainW'(in_ctl[3 +: ChainW]) : '0;
-  assign head_ready = hold_q | (|ready_slot);
+  assign any_ready  = hold_q | (|ready_slot);
   assign pop_idx    = hold_q ? hold_idx_q : pick_idx;
-  assign pop        = head_ready & out_in_ready;
+  assign pop        = any_ready & out_in_ready;
   assign slot_ok    = any_free | pop;      // the slot read out frees at this edge
   assign take_idx   = any_free ? free_idx : pop_idx;
   assign take       = in_valid & slot_ok & (in_empty | req_in_ready);
@@ -243,7 +243,7 @@ module dmvr_sample_address #(
       filled_q   <= filled_d;
       waits_q    <= waits_d;
       youngest_q <= youngest_d;
-      hold_q     <= head_ready & ~out_in_ready;
+      hold_q     <= any_ready & ~out_in_ready;
       if (pop) last_q <= pop_idx;
       if (in_valid && !slot_ok) begin
         wait_slot_q <= wait_slot_q + CountBits'(1);
@@ -263,8 +263,8 @@ module dmvr_sample_address #(
   // ---- Slot storage: two simple dual-port RAMs, write at the edge, read asynchronously ----
   logic [SideWidth-1:0]    side_mem_q [0:Slots-1];   // weights and ctl, written when taken
   logic [8*WordBits-1:0]   word_mem_q [0:Slots-1];   // the response's words
-  logic [SideWidth-1:0]    head_side;
-  logic [8*WordBits-1:0]   head_words;
+  logic [SideWidth-1:0]    out_side;
+  logic [8*WordBits-1:0]   out_words;
 
   always_ff @(posedge clk_i) begin
     if (take) side_mem_q[take_idx] <= {in_ctl, in_weight};
@@ -272,8 +272,8 @@ module dmvr_sample_address #(
   always_ff @(posedge clk_i) begin
     if (rsp_valid_i) word_mem_q[rsp_tag] <= rsp_data_i[TagBits +: 8 * WordBits];
   end
-  assign head_side  = side_mem_q[pop_idx];
-  assign head_words = word_mem_q[pop_idx];
+  assign out_side  = side_mem_q[pop_idx];
+  assign out_words = word_mem_q[pop_idx];
 
   // ---- Request skid buffer: req_* from flops ----
   logic [ReqWidth-1:0] req_d;
@@ -295,17 +295,17 @@ module dmvr_sample_address #(
   // ---- Output: the head slot into the output skid buffer ----
   logic [OutWidth-1:0] out_d;
   for (genvar a = 0; a < 3; a++) begin : g_out_weight
-    assign out_d[a * (W + 1) +: W + 1] = {1'b0, head_side[a * W +: W]};
+    assign out_d[a * (W + 1) +: W + 1] = {1'b0, out_side[a * W +: W]};
   end
-  assign out_d[3 * (W + 1) +: 8 * WordBits]            = head_words;
-  assign out_d[3 * (W + 1) + 8 * WordBits +: CtlWidth] = head_side[3 * W +: CtlWidth];
+  assign out_d[3 * (W + 1) +: 8 * WordBits]            = out_words;
+  assign out_d[3 * (W + 1) + 8 * WordBits +: CtlWidth] = out_side[3 * W +: CtlWidth];
 
   dmvr_skid_buffer #(
     .Width(OutWidth)
   ) u_out (
     .clk_i      (clk_i),
     .rst_i      (rst_i),
-    .in_valid_i (head_ready),
+    .in_valid_i (any_ready),
     .in_ready_o (out_in_ready),
     .in_data_i  (out_d),
     .out_valid_o(out_valid_o),
@@ -321,7 +321,7 @@ module dmvr_sample_address #(
   InHold: assert property (@(posedge clk_i) disable iff (rst_i)
             smp_valid_i && !smp_ready_o |=> smp_valid_i && $stable(smp_data_i));
   // rsp_ready_o is always 1, so a response is never held; it must name a slot that waits for
-  // its words: allocated (between head and tail), not an empty beat's, not answered yet.
+  // its words: in use, not an empty beat's, not answered yet.
   RspTag: assert property (@(posedge clk_i) disable iff (rst_i)
             rsp_valid_i |-> used_q[rsp_tag] && !filled_q[rsp_tag]);
   // The unit's promises to its sinks.

@@ -124,6 +124,10 @@ struct Layout {
   unsigned ray_slot(std::uint64_t ctl) const {
     return static_cast<unsigned>((ctl >> 3) & (ray_slots - 1));
   }
+  // ctl with its ray slot set to `slot`.
+  std::uint64_t in_ray_slot(std::uint64_t ctl, unsigned slot) const {
+    return (ctl & ~(std::uint64_t{ray_slots - 1} << 3)) | std::uint64_t{slot} << 3;
+  }
   Formats f;
   unsigned dim, frac, w, px;
   unsigned tag, slots;  // TagBits, 2^TagBits
@@ -678,9 +682,8 @@ TEST_P(SampleAddressPoint, RaySlotsOvertakeSlowResponses) {
   std::vector<Sample> spread = random_samples(bench.rng, l, dims, 800, 0);
   std::vector<Sample> one_slot = spread;
   for (std::size_t i = 0; i < spread.size(); ++i) {
-    spread[i].ctl = (spread[i].ctl & ~(std::uint64_t{l.ray_slots - 1} << 3)) |
-                    (i % l.ray_slots) << 3;
-    one_slot[i].ctl &= ~(std::uint64_t{l.ray_slots - 1} << 3);
+    spread[i].ctl = l.in_ray_slot(spread[i].ctl, static_cast<unsigned>(i % l.ray_slots));
+    one_slot[i].ctl = l.in_ray_slot(one_slot[i].ctl, 0);
   }
   const RunLog a = run(*bench.dut, bench.label, bench.rng, l, volume.memory, one_slot,
                        {"none", 0, 0}, slow);
