@@ -36,6 +36,8 @@ package dmvr_rpu_pkg;
   localparam int unsigned REG_TABLE_DATA /*verilator public*/ = 67;   // the entry to write
   localparam int unsigned REG_TABLE_WRITE /*verilator public*/ = 68;  // w: index | table << 24
   localparam int unsigned REG_RAY_SLOTS /*verilator public*/ = 69;    // 1..RAY_SLOTS_MAX
+  localparam int unsigned REG_RAY_GANG /*verilator public*/ = 70;     // 0 (none)..RAY_SLOTS
+  localparam int unsigned REG_RAY_BURST /*verilator public*/ = 71;    // beats in a row, 0..255
   // Read-only counters of the last (or running) frame, cleared by a start.
   localparam int unsigned REG_CYCLES /*verilator public*/ = 80;
   localparam int unsigned REG_SAMPLES /*verilator public*/ = 81;

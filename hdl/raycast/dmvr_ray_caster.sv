@@ -17,7 +17,11 @@
 //   org_00_i, org_du_i, org_dv_i [3 × P] s(P).F; dir_00_i, dir_du_i, dir_dv_i [3 × DW] s(DW).U;
 //   step_scale_i [3 × (F+5)] u(F+5).F. Every vector LSB first (x, y, z). ray_slots_i
 //   [log2(RaySlots + 1)]: the slots in use (RAY_SLOTS; 0 counts as 1, more than RaySlots as
-//   RaySlots). The host keeps every pixel's origin in s(P) and direction in s(DW) (they are
+//   RaySlots). ray_gang_i [log2(RaySlots + 1)]: rays per gang (RAY_GANG; 0, no gangs): ray n
+//   of the frame (raster order) is in gang n / G, and only the oldest gang with a ray in a slot
+//   issues, so the rays issuing entered together and sample near each other; later gangs' rays
+//   wait in their slots. ray_burst_i [8]: beats a slot issues in a row while it can (RAY_BURST;
+//   0 and 1, one). The host keeps every pixel's origin in s(P) and direction in s(DW) (they are
 //   affine in px, py: the four corner pixels decide); the caster forms them by exact
 //   incremental additions in those widths.
 //   seed_we_i, seed_addr_i, seed_data_i: dmvr_rsqrt's SEED write port.
@@ -59,7 +63,8 @@
 //   each slot with its position, count and skip shift-and-add. A ray from the FIFO goes into the
 //   lowest free slot in use (a slot issuing its ray's last beat counts as free, so rays follow
 //   each other without a gap); every clock the output register (the unit's output flop) takes
-//   one beat from the first slot after the last one served that can issue (round robin).
+//   one beat from the first slot after the last one served that can issue (round robin), or
+//   from the last one served again while its burst lasts.
 `default_nettype none
 
 module dmvr_ray_caster #(
@@ -94,6 +99,8 @@ module dmvr_ray_caster #(
   input  logic [3*DW-1:0]         dir_dv_i,
   input  logic [3*SSW-1:0]        step_scale_i,
   input  logic [UseBits-1:0]      ray_slots_i,
+  input  logic [UseBits-1:0]      ray_gang_i,
+  input  logic [7:0]              ray_burst_i,
 
   input  logic                    seed_we_i,
   input  logic [SeedAddrBits-1:0] seed_addr_i,
@@ -512,7 +519,18 @@ module dmvr_ray_caster #(
   logic               busy_q;
   logic               out_free, load_ray, any_grant, any_free, issue, issue_last;
   logic [SlotW-1:0]   rr_q, grant_idx, load_idx;
-  logic [RaySlots-1:0] can_issue, usable, free, skip_waits;
+  logic [RaySlots-1:0] can_issue, usable, free, skip_waits, in_gang;
+
+  // Gangs: each slot's ray's gang modulo 2·RaySlots (more than the gangs that can be in slots
+  // at once), the gang issuing, and the gang loading with its rays loaded so far.
+  localparam int unsigned GangW = SlotBits + 1;
+  logic [GangW-1:0]   gang_q [RaySlots];
+  logic [GangW-1:0]   issue_gang_q, load_gang_q;
+  logic [UseBits-1:0] load_count_q;
+  logic               gang_loaded, gang_done;
+  // Bursts: the beats slot rr_q has issued in a row (saturated).
+  logic [7:0]         turn_q;
+  logic               stay;
 
   // The skip multiplier: p += m·step by a P-cycle shift-and-add for one slot at a time.
   logic               mul_q, mul_pick;
@@ -544,23 +562,25 @@ module dmvr_ray_caster #(
     // A slot issues nothing while a skip of its ray waits or multiplies (or arrives now).
     assign skip_waits[s] = skip_pend_q[s] != '0 || (mul_q && mul_slot_q == SlotW'(s)) ||
                            (skip_hit && skip_slot == SlotW'(s));
-    assign can_issue[s]  = run_q[s] && !skip_waits[s];
+    assign in_gang[s]    = gang_q[s] == issue_gang_q;
+    assign can_issue[s]  = run_q[s] && !skip_waits[s] && (ray_gang_i == '0 || in_gang[s]);
     // Slots at or above RAY_SLOTS stay empty (slot 0 is always used).
     assign usable[s] = (s == 0) || (UseBits'(s) < ray_slots_i);
     assign free[s]   = usable[s] && (!run_q[s] || (issue_last && grant_idx == SlotW'(s)));
   end
 
-  // Round robin: the first slot after the last one granted that can issue; rays from the FIFO
-  // go into the lowest free slot (one ending its ray now counts as free); the multiplier takes
-  // the lowest slot with a skip waiting.
+  // Round robin: the slot last granted while its burst lasts, else the first slot after it that
+  // can issue; rays from the FIFO go into the lowest free slot (one ending its ray now counts
+  // as free); the multiplier takes the lowest slot with a skip waiting.
+  assign stay = ray_burst_i > 8'd1 && turn_q < ray_burst_i && can_issue[rr_q];
   if (RaySlots == 1) begin : g_one_slot
     assign grant_idx = '0;
     assign any_grant = can_issue[0];
     assign load_idx  = '0;
     assign any_free  = free[0];
     assign pick_idx  = '0;
-    logic unused_rr;
-    assign unused_rr = ^rr_q;
+    logic unused_one_slot;
+    assign unused_one_slot = ^{rr_q, stay};
   end else begin : g_slots
     always_comb begin
       grant_idx = rr_q;
@@ -571,6 +591,7 @@ module dmvr_ray_caster #(
           any_grant = 1'b1;
         end
       end
+      if (stay) grant_idx = rr_q;
     end
     always_comb begin
       load_idx = '0;
@@ -648,6 +669,7 @@ module dmvr_ray_caster #(
     if (load_ray) begin
       {pix_q[load_idx], rem_q[load_idx], step_q[load_idx], p_q[load_idx]} <= fifo_out[EntW-3:0];
       skip_pend_q[load_idx] <= '0;
+      gang_q[load_idx]      <= load_gang_q;
     end
   end
 
@@ -684,7 +706,11 @@ module dmvr_ray_caster #(
       busy_q         <= 1'b0;
       rays_q         <= '0;
       rr_q           <= '0;
+      turn_q         <= '0;
       flast_loaded_q <= 1'b0;
+      issue_gang_q   <= '0;
+      load_gang_q    <= '0;
+      load_count_q   <= '0;
     end else begin
       // The frame ends when its last ray has been loaded, every slot is done and the output
       // register's beat is taken.
@@ -692,15 +718,32 @@ module dmvr_ray_caster #(
         busy_q         <= 1'b1;
         rays_q         <= '0;
         flast_loaded_q <= 1'b0;
+        turn_q         <= '0;
+        issue_gang_q   <= '0;
+        load_gang_q    <= '0;
+        load_count_q   <= '0;
       end else begin
         if (ovalid_q && smp_ready_i && flast_loaded_q && run_q == '0) busy_q <= 1'b0;
         if (load_ray && fifo_out[EntW-1]) flast_loaded_q <= 1'b1;
+        if (load_ray) begin
+          load_count_q <= gang_loaded ? '0 : load_count_q + UseBits'(1);
+          if (gang_loaded) load_gang_q <= load_gang_q + GangW'(1);
+        end
+        if (gang_done) issue_gang_q <= issue_gang_q + GangW'(1);
       end
       if (out_free) ovalid_q <= any_grant;
       if (issue && first_q[grant_idx]) rays_q <= rays_q + 32'd1;
-      if (issue) rr_q <= grant_idx;
+      if (issue) begin
+        rr_q   <= grant_idx;
+        turn_q <= grant_idx != rr_q ? 8'd1 : turn_q + {7'd0, turn_q != 8'hff};
+      end
     end
   end
+
+  // The ray loaded now is its gang's last; the issuing gang is done when none of its rays is
+  // in a slot and all of them have been loaded (the loading gang is a later one).
+  assign gang_loaded = load_count_q + UseBits'(1) == ray_gang_i;
+  assign gang_done   = ray_gang_i != '0 && (run_q & in_gang) == '0 && load_gang_q != issue_gang_q;
 
   always_ff @(posedge clk_i) begin
     if (issue) begin

@@ -13,13 +13,13 @@
 //   address). A write of REG_CONTROL bit 0 starts a frame; a write of REG_TABLE_WRITE's low word
 //   writes REG_TABLE_DATA into entry [23:0] of table [27:24]. While busy, writes other than to
 //   REG_CONTROL are ignored and set the sticky STATUS_WRITE_WHILE_BUSY (cleared by a start); a
-//   start with WIDTH or HEIGHT 0, or RAY_SLOTS outside 1..RaySlots, is refused and sets
-//   STATUS_BAD_START (until the next start).
+//   start with WIDTH or HEIGHT 0, RAY_SLOTS outside 1..RaySlots or RAY_GANG above RAY_SLOTS
+//   is refused and sets STATUS_BAD_START (until the next start).
 //   pix_data_o, LSB first: index[26] (py * width + px), rgb[24] (r, g, b), terminated; the
 //   pixels in the order their rays end (raster order with one ray in flight).
 // Ray queueing (docs/interfaces.md §8.10): up to RAY_SLOTS rays in flight, their samples
-// interleaved; ctl's ray field is {pixel index, slot}, the units with per-ray state keep it
-// per slot.
+// interleaved (in gangs of RAY_GANG rays, RAY_BURST beats of a ray in a row); ctl's ray field is
+// {pixel index, slot}, the units with per-ray state keep it per slot.
 // Stop: compositing's ERT pulse goes straight back to the caster, which ends that ray; the
 // ray's samples still in the pipeline are dropped by compositing (REG_DISCARDED).
 `default_nettype none
@@ -112,6 +112,8 @@ module dmvr_rpu #(
     end
     if (r == dmvr_rpu_pkg::REG_TABLE_DATA) stored_bits = TableW;
     if (r == dmvr_rpu_pkg::REG_RAY_SLOTS) stored_bits = 32;  // checked whole at the start
+    if (r == dmvr_rpu_pkg::REG_RAY_GANG) stored_bits = 32;   // likewise
+    if (r == dmvr_rpu_pkg::REG_RAY_BURST) stored_bits = 8;
   endfunction
 
   logic [63:0] regs_q [dmvr_rpu_pkg::REG_CYCLES];  // zero above each register's bits
@@ -134,7 +136,7 @@ module dmvr_rpu #(
   assign start_write = reg_we_i && reg_number == dmvr_rpu_pkg::REG_CONTROL &&
                        !reg_addr_i[0] && reg_wdata_i[0] && !busy_q;
   assign start = start_write && width != '0 && height != '0 && ray_slots != '0 &&
-                 ray_slots <= 32'(RaySlots);
+                 ray_slots <= 32'(RaySlots) && ray_gang <= ray_slots;
   assign table_write = reg_we_i && !busy_q && !reg_addr_i[0] &&
                        reg_number == dmvr_rpu_pkg::REG_TABLE_WRITE;
   assign table_index = reg_wdata_i[23:0];
@@ -161,7 +163,7 @@ module dmvr_rpu #(
 
   // Frame registers as the units take them.
   logic [12:0] width, height;
-  logic [31:0] ray_slots;
+  logic [31:0] ray_slots, ray_gang;
   logic [3*(NB+1)-1:0] vol_dim;
   logic [3*P-1:0] org_00, org_du, org_dv;
   logic [3*DW-1:0] dir_00, dir_du, dir_dv;
@@ -175,6 +177,7 @@ module dmvr_rpu #(
   assign width  = regs_q[dmvr_rpu_pkg::REG_WIDTH][12:0];
   assign height = regs_q[dmvr_rpu_pkg::REG_HEIGHT][12:0];
   assign ray_slots = regs_q[dmvr_rpu_pkg::REG_RAY_SLOTS][31:0];
+  assign ray_gang  = regs_q[dmvr_rpu_pkg::REG_RAY_GANG][31:0];
   for (genvar a = 0; a < 3; a++) begin : g_axis_regs
     assign vol_dim[a * (NB + 1) +: NB + 1]   = regs_q[dmvr_rpu_pkg::REG_VOL_DIM + a][NB:0];
     assign org_00[a * P +: P]                = regs_q[dmvr_rpu_pkg::REG_ORG_00 + a][P-1:0];
@@ -246,6 +249,8 @@ module dmvr_rpu #(
     .dir_dv_i    (dir_dv),
     .step_scale_i(step_scale),
     .ray_slots_i (ray_slots[$clog2(RaySlots + 1)-1:0]),
+    .ray_gang_i  (ray_gang[$clog2(RaySlots + 1)-1:0]),
+    .ray_burst_i (regs_q[dmvr_rpu_pkg::REG_RAY_BURST][7:0]),
     .seed_we_i   (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SEED)),
     .seed_addr_i (table_index[$clog2(3 << (S - 2))-1:0]),
     .seed_data_i (table_data[R:0]),

@@ -126,6 +126,8 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
   if (s.hardware) {
     const dmvr::HardwareStats& h = *s.hardware;
     j["ray_slots"] = h.ray_slots;
+    j["ray_gang"] = h.ray_gang;
+    j["ray_burst"] = h.ray_burst;
     j["cycles"] = h.cycles;
     j["samples_per_clock"] = h.cycles ? static_cast<double>(s.samples) / h.cycles : 0.0;
     j["frames_per_second_at_100mhz"] = h.cycles ? 1e8 / static_cast<double>(h.cycles) : 0.0;
@@ -142,16 +144,22 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
   return j;
 }
 
+static_assert(dmvr::rpu::RtlOptions{}.rays.gang == dmvr::rpu::RtlOptions{}.rays.slots / 2);
+
 // The options of the rtl model, shared by render and compare.
 struct RtlArgs {
   std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
   unsigned memory_latency = 8, memory_jitter = 0, cas_latency = 2;
-  unsigned ray_slots = dmvr::rpu::RtlOptions{}.ray_slots;
+  unsigned ray_slots = dmvr::rpu::RtlOptions{}.rays.slots;
+  unsigned ray_gang = 0;  // if given; else half of ray_slots, as RtlOptions's defaults
+  unsigned ray_burst = dmvr::rpu::RtlOptions{}.rays.burst;
   unsigned address_fifo = dmvr::rpu::RtlOptions{}.address_fifo_limit;
   bool memory_reorder = false, back_door = false, word_cache = false;
   std::uint64_t seed = 1;
   std::string trace, trace_window, trace_pixel;
   CLI::Option* ray_slots_option = nullptr;
+  CLI::Option* ray_gang_option = nullptr;
+  CLI::Option* ray_burst_option = nullptr;
   CLI::Option* latency_option = nullptr;
   CLI::Option* jitter_option = nullptr;
   CLI::Option* cas_option = nullptr;
@@ -169,6 +177,17 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
                           std::to_string(dmvr::rpu::RAY_SLOTS_MAX) + "; default " +
                           std::to_string(args.ray_slots) + ")")
           ->check(CLI::Range(1u, dmvr::rpu::RAY_SLOTS_MAX));
+  args.ray_gang_option =
+      cmd->add_option("--ray-gang", args.ray_gang,
+                      "rtl: rays per gang, only the oldest gang in flight issuing (RAY_GANG, 0 "
+                      "for none up to --ray-slots; default half of --ray-slots)")
+          ->check(CLI::Range(0u, dmvr::rpu::RAY_SLOTS_MAX));
+  args.ray_burst_option =
+      cmd->add_option("--ray-burst", args.ray_burst,
+                      "rtl: beats of one ray in a row while it can issue (RAY_BURST, 1 to 255; "
+                      "default " +
+                          std::to_string(args.ray_burst) + ")")
+          ->check(CLI::Range(1u, 255u));
   cmd->add_option("--memory", args.memory,
                   "rtl: ideal (default) or sdram (dmvr_voxel_memory on simulated SDRAMs)")
       ->check(CLI::IsMember({"ideal", "sdram"}));
@@ -237,7 +256,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
                      !args.trace_pixel.empty() || args.memory_reorder ||
                      args.latency_option->count() > 0 || args.jitter_option->count() > 0 ||
-                     args.ray_slots_option->count() > 0;
+                     args.ray_slots_option->count() > 0 || args.ray_gang_option->count() > 0 ||
+                     args.ray_burst_option->count() > 0;
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
                            args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
@@ -245,8 +265,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                            args.word_cache_option->count() > 0;
   if ((given || args.memory != "ideal" || sdram_given) && !rtl_runs)
     throw dmvr::Error(
-        "--ray-slots, --memory*, --organisation, --cas-latency, --bank-map, --address-fifo, "
-        "--back-door, --word-cache and --trace* need the rtl model");
+        "--ray-slots, --ray-gang, --ray-burst, --memory*, --organisation, --cas-latency, "
+        "--bank-map, --address-fifo, --back-door, --word-cache and --trace* need the rtl model");
   if (args.memory == "sdram" && (args.memory_reorder || args.latency_option->count() > 0 ||
                                  args.jitter_option->count() > 0))
     throw dmvr::Error("--memory-latency, --memory-jitter and --memory-reorder are for --memory "
@@ -262,7 +282,12 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
   dmvr::rpu::RtlOptions o;
   o.config = config;
   o.sdram = args.memory == "sdram";
-  o.ray_slots = args.ray_slots;
+  o.rays.slots = args.ray_slots;
+  o.rays.gang = args.ray_gang_option->count() > 0 ? args.ray_gang : args.ray_slots / 2;
+  o.rays.burst = args.ray_burst;
+  if (o.rays.gang > o.rays.slots)
+    throw dmvr::Error("--ray-gang " + std::to_string(o.rays.gang) + " is more than --ray-slots " +
+                      std::to_string(o.rays.slots));
   o.memory_latency = args.memory_latency;
   o.memory_jitter = args.memory_jitter;
   o.memory_reorder = args.memory_reorder;

@@ -1,8 +1,9 @@
 // The verilated dmvr_rpu (`rtl`) against the fixed model on every example scene, in every
 // configuration verilated into the build (DMVR_RTL_CONFIGS), with the ideal memory in order
-// and reordering and with 1, 3 and 32 rays in flight: every pixel and the architectural counts
-// (rays, samples, terminated rays) identical. Then the dmvr program's rtl options as a user runs them: --stats, compare, a
-// one-pixel trace, and bad rtl options.
+// and reordering and with 1, 3 (in gangs of 2, bursts of 3) and 32 rays in flight: every pixel
+// and the architectural counts (rays, samples, terminated rays) identical. Then the dmvr
+// program's rtl options as a user runs them: --stats, compare, a one-pixel trace, and bad rtl
+// options.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,23 +61,26 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
     for (const fs::path& scene_file : example_scenes()) {
       const auto [scene, volume, fixed] = reference(scene_file, formats);
       for (const bool reorder : {false, true}) {
-        for (const unsigned ray_slots : {1u, 3u, dmvr::rpu::RAY_SLOTS_MAX}) {
+        // One ray; 3 in gangs of 2, 3 beats a turn; 32 interleaved beat by beat.
+        for (const dmvr::rpu::RayIssue rays : {dmvr::rpu::RayIssue{1, 0, 1}, {3, 2, 3},
+                                               {dmvr::rpu::RAY_SLOTS_MAX, 0, 1}}) {
           SCOPED_TRACE(scene_file.stem().string() + " / " + config +
                        (reorder ? " / reordering memory / " : " / in-order memory / ") +
-                       std::to_string(ray_slots) + " ray slots");
+                       std::to_string(rays.slots) + " ray slots, gangs of " +
+                       std::to_string(rays.gang) + ", bursts of " + std::to_string(rays.burst));
           dmvr::rpu::RtlOptions options;
           options.config = config;
           options.memory_reorder = reorder;
           options.memory_latency = reorder ? 4 : 3;
           options.memory_jitter = reorder ? 24 : 0;  // (no jitter: answered in order)
-          options.ray_slots = ray_slots;
+          options.rays = rays;
           const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
           ASSERT_TRUE(rtl.stats.hardware.has_value());
           const dmvr::HardwareStats& hw = *rtl.stats.hardware;
           std::printf("%-28s %-7s %-8s R %2u cycles %8llu  samples %7llu  %.3f samples/clock  "
                       "%llu discarded\n",
                       scene_file.stem().c_str(), config.c_str(), reorder ? "reorder" : "in-order",
-                      ray_slots, static_cast<unsigned long long>(hw.cycles),
+                      rays.slots, static_cast<unsigned long long>(hw.cycles),
                       static_cast<unsigned long long>(rtl.stats.samples),
                       double(rtl.stats.samples) / double(hw.cycles),
                       static_cast<unsigned long long>(hw.discarded_samples));
@@ -84,7 +88,9 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
           EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
           EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
           EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
-          EXPECT_EQ(hw.ray_slots, ray_slots);
+          EXPECT_EQ(hw.ray_slots, rays.slots);
+          EXPECT_EQ(hw.ray_gang, rays.gang);
+          EXPECT_EQ(hw.ray_burst, rays.burst);
           EXPECT_GT(hw.cycles, rtl.stats.rays);
         }
       }
@@ -97,8 +103,9 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
 // the configurations in turn (so each organisation sees both, and both variants: in one
 // configuration CAS latency 2, the linear bank map, full address FIFOs, one ray in flight and
 // the volume downloaded through the write port; in the other 3, the xy map, but for the linear
-// baseline, which has none, FIFOs of one word, the word caches, 8 rays in flight and the volume
-// loaded by the back door), with every SDRAM rule checked on the way.
+// baseline, which has none, FIFOs of one word, the word caches, 8 rays in flight in gangs of 4
+// and bursts of 8, and the volume loaded by the back door), with every SDRAM rule checked on the
+// way.
 // One test per organisation, so that ctest runs them side by side (cubic64 takes longest).
 class RtlSdram : public testing::TestWithParam<dmvr::MemoryOrganisation> {};
 
@@ -124,7 +131,7 @@ TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
     options.address_fifo_limit = second ? 1 : options.address_fifo_limit;
     options.word_cache = second;
     options.back_door = second;
-    options.ray_slots = second ? 8 : 1;
+    options.rays = second ? dmvr::rpu::RayIssue{8, 4, 8} : dmvr::rpu::RayIssue{1, 0, 1};
     const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
     ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
     const dmvr::HardwareStats& hw = *rtl.stats.hardware;
@@ -166,7 +173,7 @@ TEST(RtlRender, MoreRaysInFlightDiscardLess) {
   std::uint64_t discarded = 0, cycles = 0;
   for (const unsigned ray_slots : {1u, 4u, dmvr::rpu::RAY_SLOTS_MAX}) {
     dmvr::rpu::RtlOptions options;
-    options.ray_slots = ray_slots;
+    options.rays = {ray_slots, 0, 1};  // interleaved beat by beat
     const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
     const dmvr::HardwareStats& hw = *rtl.stats.hardware;
     std::printf("R %2u: %llu cycles, %llu samples discarded\n", ray_slots,
@@ -179,6 +186,46 @@ TEST(RtlRender, MoreRaysInFlightDiscardLess) {
     discarded = hw.discarded_samples;
     cycles = hw.cycles;
   }
+}
+
+// Gangs keep the rays in flight at one depth, so their samples share SDRAM rows and cached
+// words: 8 rays in flight in gangs of 4 with bursts of 8 are served from a cache or an open row
+// more often than 8 rays interleaved beat by beat, and take fewer cycles than those and than one
+// ray (the perspective neghip scene at 48x48 on cubic8 SDRAM with the word caches).
+TEST(RtlRender, GangsKeepSdramRowsOpen) {
+  const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file("default"));
+  dmvr::Scene scene =
+      dmvr::load_scene(fs::path(DMVR_ASSETS) / "scenes" / "volume_neghip_persp.json");
+  scene.camera.width = scene.camera.height = 48;
+  const dmvr::Volume volume = dmvr::load_scene_volume(scene);
+  struct Run {
+    std::uint64_t cycles = 0;
+    double served = 0;  // from a cache or an open row, of the word reads
+  };
+  const auto run = [&](const dmvr::rpu::RayIssue& rays) {
+    dmvr::rpu::RtlOptions options;
+    options.sdram = true;
+    options.back_door = true;
+    options.word_cache = true;
+    options.rays = rays;
+    const dmvr::HardwareStats hw =
+        *dmvr::rpu::render_rtl(scene, volume, formats, options).stats.hardware;
+    std::uint64_t served = 0, reads = 0;
+    for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
+      served += m.row_hits + m.cache_hits;
+      reads += m.cache_hits;
+      for (const std::uint64_t a : m.bank_accesses) reads += a;
+    }
+    const Run r{hw.cycles, double(served) / double(reads)};
+    std::printf("R %u, gangs of %u, bursts of %u: %llu cycles, %.3f from a cache or an open row\n",
+                rays.slots, rays.gang, rays.burst, static_cast<unsigned long long>(r.cycles),
+                r.served);
+    return r;
+  };
+  const Run one = run({1, 0, 1}), interleaved = run({8, 0, 1}), gangs = run({8, 4, 8});
+  EXPECT_GT(gangs.served, interleaved.served);
+  EXPECT_LT(gangs.cycles, interleaved.cycles);
+  EXPECT_LT(gangs.cycles, one.cycles);
 }
 
 INSTANTIATE_TEST_SUITE_P(Organisations, RtlSdram,
@@ -335,6 +382,9 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
       {"render " + scene + " --model rtl --config wide -o " + out, "not verilated"},
       {"render " + scene + " --model fixed --memory sdram -o " + out, "need the rtl model"},
       {"render " + scene + " --model fixed --ray-slots 4 -o " + out, "need the rtl model"},
+      {"render " + scene + " --model fixed --ray-burst 4 -o " + out, "need the rtl model"},
+      {"render " + scene + " --model rtl --ray-slots 4 --ray-gang 5 -o " + out,
+       "--ray-gang 5 is more than --ray-slots 4"},
       {"render " + scene + " --model rtl --memory sdram --memory-reorder -o " + out,
        "are for --memory ideal"},
       {"render " + scene + " --model rtl --memory sdram --memory-jitter 4 -o " + out,
@@ -367,7 +417,10 @@ TEST_F(RtlCli, BadRtlOptionsAreOneErrorWithoutOutput) {
         "render " + scene + " --model rtl --memory sdram --address-fifo 9 -o " + out,
         "render " + scene + " --model rtl --memory-jitter 100001 -o " + out,
         "render " + scene + " --model rtl --ray-slots 0 -o " + out,
-        "render " + scene + " --model rtl --ray-slots 33 -o " + out}) {
+        "render " + scene + " --model rtl --ray-slots 33 -o " + out,
+        "render " + scene + " --model rtl --ray-gang 33 -o " + out,
+        "render " + scene + " --model rtl --ray-burst 0 -o " + out,
+        "render " + scene + " --model rtl --ray-burst 256 -o " + out}) {
     SCOPED_TRACE(args);
     const auto r = dmvr::test::run(args);
     EXPECT_NE(r.status, 0) << r.output;

@@ -39,6 +39,8 @@ struct MemoryStats {
 };
 struct HardwareStats {
   unsigned ray_slots = 1;          // rays in flight at most
+  unsigned ray_gang = 0;           // rays per gang (0: none)
+  unsigned ray_burst = 1;          // beats of one ray in a row
   uint64_t cycles = 0;
   uint64_t discarded_samples = 0;  // issued after early ray termination, dropped
   std::vector<StreamCycles> streams;

@@ -10,7 +10,7 @@ std::uint64_t pack_rgba(const TfEntry& e, const Formats& f) {
          static_cast<std::uint64_t>(e.b) << (2 * cw) | static_cast<std::uint64_t>(e.a) << (3 * cw);
 }
 
-std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, unsigned ray_slots) {
+std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, const RayIssue& rays) {
   const Formats& f = regs.formats;
   std::vector<RegisterWrite> out;
   const auto put = [&out](unsigned index, std::int64_t value) {
@@ -21,7 +21,9 @@ std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, unsigned ra
   };
   put(REG_WIDTH, regs.width);
   put(REG_HEIGHT, regs.height);
-  put(REG_RAY_SLOTS, ray_slots);
+  put(REG_RAY_SLOTS, rays.slots);
+  put(REG_RAY_GANG, rays.gang);
+  put(REG_RAY_BURST, rays.burst);
   put3(REG_VOL_DIM, regs.vol_dim);
   put3(REG_ORG_00, regs.org_00);
   put3(REG_ORG_DU, regs.org_du);

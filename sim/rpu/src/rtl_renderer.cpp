@@ -242,7 +242,8 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
                 "sim/rpu/include/dmvr/rpu/registers.h differs from hdl/pkg/dmvr_rpu_pkg.sv");
   const std::string name = "dmvr_rpu[" + options.config + "]";
   sim::require_formats(name, sim::package_formats<FixedPkg>(), regs.formats);
-  const std::vector<RegisterWrite> program = frame_program(regs, options.ray_slots);
+  const std::vector<RegisterWrite> program =
+      frame_program(regs, options.rays);
 
   sim::TraceRequest trace;
   if (!options.trace_file.empty()) {
@@ -255,7 +256,7 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
       window.pixel = static_cast<std::uint64_t>(options.trace_pixel_y) * regs.width +
                      static_cast<std::uint64_t>(options.trace_pixel_x);
       window.issued_by_start = window.pixel - std::min<std::uint64_t>(window.pixel,
-                                                                      options.ray_slots - 1);
+                                                                      options.rays.slots - 1);
       RpuSession<V> probe(name, options.seed, {});
       for (const RegisterWrite& w : program) probe.write(w.index, w.value);
       Image scratch(regs.width, regs.height);
@@ -285,7 +286,9 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
   s.samples = session.read(REG_SAMPLES);
   s.terminated_rays = session.read(REG_TERMINATED);
   HardwareStats hw;
-  hw.ray_slots = options.ray_slots;
+  hw.ray_slots = options.rays.slots;
+  hw.ray_gang = options.rays.gang;
+  hw.ray_burst = options.rays.burst;
   hw.cycles = session.read(REG_CYCLES);
   hw.discarded_samples = session.read(REG_DISCARDED);
   for (unsigned i = 0; i < STREAMS; ++i)
@@ -317,9 +320,18 @@ const std::vector<MemoryOrganisation>& rtl_organisations() {
 RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats& formats,
                         const RtlOptions& options, const Progress& progress) {
   if (options.memory_latency < 1) throw Error("rtl: the memory latency must be at least 1");
-  if (options.ray_slots < 1 || options.ray_slots > RAY_SLOTS_MAX) {
-    throw Error("rtl: " + std::to_string(options.ray_slots) + " rays in flight; 1 to " +
+  const RayIssue& rays = options.rays;
+  if (rays.slots < 1 || rays.slots > RAY_SLOTS_MAX) {
+    throw Error("rtl: " + std::to_string(rays.slots) + " rays in flight; 1 to " +
                 std::to_string(RAY_SLOTS_MAX));
+  }
+  if (rays.gang > rays.slots) {
+    throw Error("rtl: gangs of " + std::to_string(rays.gang) + " rays with " +
+                std::to_string(rays.slots) + " rays in flight; 0 to " +
+                std::to_string(rays.slots));
+  }
+  if (rays.burst < 1 || rays.burst > 255) {
+    throw Error("rtl: bursts of " + std::to_string(rays.burst) + " beats; 1 to 255");
   }
   if (options.cas_latency != 2 && options.cas_latency != 3) {
     throw Error("rtl: CAS latency " + std::to_string(options.cas_latency) + "; 2 or 3");

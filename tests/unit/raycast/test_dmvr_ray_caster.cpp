@@ -10,7 +10,10 @@
 // axis-aligned rays, origins on the box faces and edges, rays that miss, 1x1 and odd sizes, the
 // largest volume and coordinates). Default and narrow configurations, 8 ray slots (rays in
 // flight interleaved: each beat checked against the ray in its slot, pulses also for rays in
-// other slots) and the Yosys xc7 netlist of 8 slots (which also runs with RAY_SLOTS 1).
+// other slots), gangs and bursts (RAY_GANG, RAY_BURST: no ray issues while a ray of an earlier
+// gang is unfinished; without skips, a slot's run of beats ends after RAY_BURST beats, or
+// earlier only at its ray's last beat, and lasts longer only while no other ray in flight
+// could issue) and the Yosys xc7 netlist of 8 slots (which also runs with RAY_SLOTS 1).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -133,10 +136,15 @@ std::string format(const Beat& b) {
   return os.str();
 }
 
+// ray_slots_i, ray_gang_i and ray_burst_i in a frame.
+struct Issue {
+  unsigned slots = 1, gang = 0, burst = 1;
+};
+
 class CasterPorts {
  public:
   virtual ~CasterPorts() = default;
-  virtual void frame(const FrameRegisters& r, const Layout& l, unsigned slots_in_use) = 0;
+  virtual void frame(const FrameRegisters& r, const Layout& l, const Issue& issue) = 0;
   virtual void seed_write(bool we, std::uint64_t addr, std::uint64_t data) = 0;
   virtual void drive(bool start, bool ready, bool stop, unsigned stop_ray, bool skip,
                      unsigned skip_ray, std::uint64_t skip_count) = 0;
@@ -154,9 +162,11 @@ class CasterDut final : public CasterPorts {
  public:
   CasterDut(const std::string& name, std::uint64_t seed)
       : sim_(name, seed, dmvr::sim::TraceRequest::from_env(name)) {}
-  void frame(const FrameRegisters& r, const Layout& l, unsigned slots_in_use) override {
-    sim_->ray_slots_i = static_cast<std::remove_reference_t<decltype(sim_->ray_slots_i)>>(
-        slots_in_use);
+  void frame(const FrameRegisters& r, const Layout& l, const Issue& issue) override {
+    sim_->ray_slots_i =
+        static_cast<std::remove_reference_t<decltype(sim_->ray_slots_i)>>(issue.slots);
+    sim_->ray_gang_i = static_cast<std::remove_reference_t<decltype(sim_->ray_gang_i)>>(issue.gang);
+    sim_->ray_burst_i = static_cast<std::uint8_t>(issue.burst);
     sim_->width_i = static_cast<std::uint16_t>(r.width);
     sim_->height_i = static_cast<std::uint16_t>(r.height);
     to_port(sim_->vol_dim_i, vec_bits(r.vol_dim, l.NB), 3 * l.NB);
@@ -245,11 +255,17 @@ const std::vector<Point> kPoints = {
 
 // Every ray's expected beats, with up to `slots` rays in flight: a taken beat belongs to the ray
 // in its slot (the low slot_bits of `ray`), or is the first beat of a ray not started yet (the
-// earliest whose pixel bits match; with one slot, the next in raster order).
+// earliest whose pixel bits match; with one slot, the next in raster order). With gangs, no ray
+// may issue while a ray of an earlier gang is unfinished. With check_bursts (a frame without
+// skips, so that every ray in flight can issue), a slot's run of beats may end before `burst`
+// beats only with its ray's last beat, and may go on after them only while no other ray in
+// flight could issue.
 class Expectation {
  public:
-  Expectation(const FrameRegisters& regs, const Layout& l, unsigned slots)
-      : l_(l), slots_(slots), in_slot_(slots) {
+  Expectation(const FrameRegisters& regs, const Layout& l, unsigned slots, unsigned gang = 0,
+              unsigned burst = 1, bool check_bursts = false)
+      : l_(l), slots_(slots), gang_(gang), burst_(std::max(burst, 1u)),
+        check_bursts_(check_bursts), in_slot_(slots) {
     for (int py = 0; py < regs.height; ++py) {
       for (int px = 0; px < regs.width; ++px) {
         const dmvr::FixedRay r = dmvr::cast_ray(regs, px, py);
@@ -290,6 +306,26 @@ class Expectation {
         return "a first beat of no ray waiting to start";
       }
     }
+    if (gang_ != 0 && first_unfinished_ < ray / gang_ * gang_) {
+      return "ray " + std::to_string(ray) + " issues while ray " +
+             std::to_string(first_unfinished_) + " of an earlier gang of " +
+             std::to_string(gang_) + " is unfinished";
+    }
+    if (check_bursts_ && burst_ > 1 && last_slot_) {
+      const bool other_can_issue = std::any_of(
+          in_slot_.begin(), in_slot_.end(), [&](const std::optional<std::size_t>& r) {
+            return r && state_[*r].slot != *last_slot_;
+          });
+      if (slot == *last_slot_ && run_ >= burst_ && other_can_issue) {
+        return "slot " + std::to_string(slot) + " issues beat " + std::to_string(run_ + 1) +
+               " in a row (bursts of " + std::to_string(burst_) +
+               ") while another ray in flight could issue";
+      }
+      if (slot != *last_slot_ && run_ < burst_ && !last_was_last_) {
+        return "slot " + std::to_string(*last_slot_) + "'s burst ends after " +
+               std::to_string(run_) + " of " + std::to_string(burst_) + " beats";
+      }
+    }
     const Beat want = expected(ray, slot);
     if (b == want) return "";
     return "expected " + format(want);
@@ -298,6 +334,9 @@ class Expectation {
   void taken(std::size_t ray, unsigned slot) {
     RayState& st = state_[ray];
     const bool last = expected(ray, slot).last;
+    run_ = last_slot_ == slot ? run_ + 1 : 1;
+    last_slot_ = slot;
+    last_was_last_ = last;
     if (!st.started) {
       st.started = true;
       st.slot = slot;
@@ -309,6 +348,9 @@ class Expectation {
       in_slot_[slot].reset();
       st.finished = true;
       ++finished_;
+      while (first_unfinished_ < rays_.size() && state_[first_unfinished_].finished) {
+        ++first_unfinished_;
+      }
       return;
     }
     ++st.k;
@@ -391,12 +433,19 @@ class Expectation {
     return b;
   }
   Layout l_;
-  unsigned slots_;
+  unsigned slots_, gang_, burst_;
+  bool check_bursts_;
   std::vector<dmvr::FixedRay> rays_;
   std::vector<RayState> state_;
   std::vector<std::optional<std::size_t>> in_slot_;  // the ray in each slot
   std::size_t next_ = 0;                             // the first ray not started
   std::size_t finished_ = 0;
+  std::size_t first_unfinished_ = 0;
+  // The slot of the last beat taken, the beats it took in a row, and whether that beat was
+  // its ray's last.
+  std::optional<unsigned> last_slot_;
+  unsigned run_ = 0;
+  bool last_was_last_ = false;
 };
 
 struct Traffic {
@@ -425,17 +474,18 @@ unsigned slots_used(unsigned ray_slots, const Layout& l) {
   return std::clamp(ray_slots, 1u, l.slots);
 }
 
-// One frame through the dut (already reset, seed loaded) with `ray_slots` on ray_slots_i;
-// every beat compared.
+// One frame through the dut (already reset, seed loaded) with `issue` on its ports; every beat
+// compared.
 FrameLog run_frame(CasterPorts& dut, const std::string& label, Rng& rng, const FrameRegisters& regs,
-                   const Layout& l, unsigned ray_slots, const Traffic& t) {
-  Expectation exp(regs, l, slots_used(ray_slots, l));
+                   const Layout& l, const Issue& issue, const Traffic& t) {
+  Expectation exp(regs, l, slots_used(issue.slots, l), issue.gang, issue.burst,
+                  t.skip_percent == 0 && t.other_percent == 0);
   if (l.slots > 1 && exp.ray_count() > (std::size_t{1} << l.pixel_bits())) {
     dmvr::sim::fail(label, dut.cycle(), "frame too large for the ray field's pixel bits");
   }
   dmvr::sim::Watchdog watchdog(label, 5000);
   FrameLog log;
-  dut.frame(regs, l, ray_slots);
+  dut.frame(regs, l, issue);
   dut.drive(true, false, false, 0, false, 0, 0);
   watchdog.cycle(dut.cycle(), true);
   dut.tick();
@@ -691,11 +741,13 @@ TEST_P(CasterPoint, RandomFrames) {
       case 2: t = {30, 3, 3, 3}; break;
       default: t = {0, 1, 5, 5}; break;
     }
-    unsigned ray_slots = point.slots;
+    Issue issue{point.slots};
     if (point.slots > 1 && i % 3 != 0) {
-      ray_slots = s.bench.rng.below(point.slots + 3);
+      issue.slots = s.bench.rng.below(point.slots + 3);
+      issue.gang = s.bench.rng.percent(50) ? 0 : s.bench.rng.below(point.slots + 1);
+      issue.burst = s.bench.rng.percent(50) ? s.bench.rng.below(2) : s.bench.rng.below(10);
     }
-    beats += run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, ray_slots, t).beats;
+    beats += run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, issue, t).beats;
     ++frames;
     const Expectation e(r, s.l, 1);
     rays += e.ray_count();
@@ -716,7 +768,7 @@ TEST_P(CasterPoint, Scenes) {
                            "default.json"}) {
     const FrameRegisters r = scene_regs(file, s.f, size, size - 3);
     const FrameLog plain =
-        run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, point.slots, Traffic{});
+        run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, {point.slots}, Traffic{});
     std::cout << "[dmvr] " << s.bench.label << " " << file << " " << r.width << "x" << r.height
               << ": " << plain.beats << " beats in " << plain.cycles << " cycles ("
               << static_cast<double>(plain.beats) / static_cast<double>(plain.cycles)
@@ -726,7 +778,13 @@ TEST_P(CasterPoint, Scenes) {
     t.stop_percent = 2;
     t.skip_percent = 2;
     t.other_percent = 2;
-    run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, point.slots, t);
+    run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, {point.slots}, t);
+    if (point.slots > 1) {  // in gangs of half the slots, bursts of 4, with stalls and stops
+      const Issue gangs{point.slots, point.slots / 2, 4};
+      t.skip_percent = t.other_percent = 0;
+      run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, gangs, Traffic{});
+      run_frame(*s.bench.dut, s.bench.label, s.bench.rng, r, s.l, gangs, t);
+    }
   }
 }
 

@@ -42,6 +42,8 @@ namespace dmvr::rpu {
   X(REG_TABLE_DATA, 67) \
   X(REG_TABLE_WRITE, 68) \
   X(REG_RAY_SLOTS, 69) \
+  X(REG_RAY_GANG, 70) \
+  X(REG_RAY_BURST, 71) \
   X(REG_CYCLES, 80) \
   X(REG_SAMPLES, 81) \
   X(REG_RAYS, 82) \
@@ -94,11 +96,18 @@ struct RegisterWrite {
   std::uint64_t value = 0;
 };
 
+// How the caster issues the rays in flight (docs/interfaces.md §8.10).
+struct RayIssue {
+  unsigned slots = 1;  // RAY_SLOTS: rays in flight, 1..RAY_SLOTS_MAX
+  unsigned gang = 0;   // RAY_GANG: rays per gang, 0 (no gangs)..slots
+  unsigned burst = 1;  // RAY_BURST: beats of one ray in a row, 1..255
+};
+
 // Everything the host writes before a frame's start, in order: the frame registers and
-// RAY_SLOTS (the rays in flight), then every table entry (REG_TABLE_DATA, then REG_TABLE_WRITE
-// with index | table << 24). Signed values are written in two's complement; the hardware takes
-// each register's low bits.
-std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, unsigned ray_slots);
+// RAY_SLOTS, RAY_GANG and RAY_BURST, then every table entry (REG_TABLE_DATA, then
+// REG_TABLE_WRITE with index | table << 24). Signed values are written in two's complement; the
+// hardware takes each register's low bits.
+std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, const RayIssue& rays);
 
 // A TF or interval entry as the hardware packs it: r, g, b (C + 1 bits each), a, LSB first.
 std::uint64_t pack_rgba(const TfEntry& e, const Formats& f);

@@ -33,7 +33,8 @@ struct RtlOptions {
   unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
   bool back_door = false;          // sdram: the volume into the SDRAMs' rows, not through wr_*
   bool word_cache = false;         // sdram: each memory's word cache serves repeated reads
-  unsigned ray_slots = 1;          // rays in flight (REG_RAY_SLOTS), 1..RAY_SLOTS_MAX
+  // How the rays in flight issue: 16 in gangs of 8, bursts of 8 (docs/rays.md says why).
+  RayIssue rays{16, 8, 8};
   std::uint64_t seed = 1;          // reordering and the RTL's random initial values
   // FST trace: of the cycles [trace_start, trace_end), or, with trace_pixel_x >= 0, of the
   // cycles from the caster's start of that pixel's ray to its pixel out (found by a first,
