@@ -30,6 +30,29 @@ namespace fs = std::filesystem;
 // Small images keep CI short; every scene still has rays that miss, graze and terminate.
 constexpr int kSize = 32;
 
+// The share of the memories' word reads served from a word cache or an open row.
+double served_ratio(const dmvr::MemoryStats& memory) {
+  std::uint64_t served = 0, reads = 0;
+  for (const dmvr::MemoryUnitStats& m : memory.memories) {
+    served += m.row_hits + m.cache_hits;
+    reads += m.cache_hits;
+    for (const std::uint64_t a : m.bank_accesses) reads += a;
+  }
+  return reads ? double(served) / double(reads) : 0.0;
+}
+
+// The lines of a text file, and its whole text.
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+std::string text_of(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 std::vector<fs::path> example_scenes() {
   std::vector<fs::path> scenes;
   for (const auto& e : fs::directory_iterator(std::string(DMVR_ASSETS) + "/scenes"))
@@ -135,30 +158,25 @@ TEST_P(RtlSdram, MemoryChangesTimeNeverResults) {
     const dmvr::RenderResult rtl = dmvr::rpu::render_rtl(scene, volume, formats, options);
     ASSERT_TRUE(rtl.stats.hardware && rtl.stats.hardware->memory);
     const dmvr::HardwareStats& hw = *rtl.stats.hardware;
-    std::uint64_t served = 0, reads = 0;  // from a cache or an open row; word reads
-    for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-      served += m.row_hits + m.cache_hits;
-      reads += m.cache_hits;
-      for (const std::uint64_t a : m.bank_accesses) reads += a;
-    }
+    const double served = served_ratio(*hw.memory);
     std::printf("%-28s %-7s %-7s cycles %8llu  samples %7llu  %.3f samples/clock  "
                 "%.3f from a cache or an open row\n",
                 scene_file.stem().c_str(), config.c_str(),
                 dmvr::to_string(organisation).c_str(),
                 static_cast<unsigned long long>(hw.cycles),
                 static_cast<unsigned long long>(rtl.stats.samples),
-                double(rtl.stats.samples) / double(hw.cycles), double(served) / double(reads));
+                double(rtl.stats.samples) / double(hw.cycles), served);
     EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
     EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
     EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
     EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
     EXPECT_EQ(hw.memory->load_cycles > 0, !second);
     EXPECT_EQ(hw.memory->organisation, dmvr::to_string(organisation));
-    using Organisation = dmvr::MemoryOrganisation;
-    EXPECT_EQ(hw.memory->memories.size(), organisation == Organisation::Dimm4     ? 4u
-                                          : organisation == Organisation::Cubic64 ? 64u
-                                                                                  : 8u);
-    EXPECT_GT(reads, 0u);
+    std::size_t memories = 8;
+    if (organisation == dmvr::MemoryOrganisation::Dimm4) memories = 4;
+    if (organisation == dmvr::MemoryOrganisation::Cubic64) memories = 64;
+    EXPECT_EQ(hw.memory->memories.size(), memories);
+    EXPECT_GT(served, 0.0);
   }
 }
 
@@ -210,13 +228,7 @@ TEST(RtlRender, GangsKeepSdramRowsOpen) {
     options.rays = rays;
     const dmvr::HardwareStats hw =
         *dmvr::rpu::render_rtl(scene, volume, formats, options).stats.hardware;
-    std::uint64_t served = 0, reads = 0;
-    for (const dmvr::MemoryUnitStats& m : hw.memory->memories) {
-      served += m.row_hits + m.cache_hits;
-      reads += m.cache_hits;
-      for (const std::uint64_t a : m.bank_accesses) reads += a;
-    }
-    const Run r{hw.cycles, double(served) / double(reads)};
+    const Run r{hw.cycles, served_ratio(*hw.memory)};
     std::printf("R %u, gangs of %u, bursts of %u: %llu cycles, %.3f from a cache or an open row\n",
                 rays.slots, rays.gang, rays.burst, static_cast<unsigned long long>(r.cycles),
                 r.served);
@@ -441,13 +453,10 @@ TEST_F(MemoryStudy, TinyRunWritesTablesAndResumes) {
   const auto first = dmvr::test::run_command(cmd);
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("4 points, 0 already"), std::string::npos) << first.output;
-  std::ifstream csv(dir_ / "memory-study" / "results.csv");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  const std::vector<std::string> lines = lines_of(dir_ / "memory-study" / "results.csv");
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0].rfind("volume,view,memory,cycles,", 0), 0u) << lines[0];
-  std::ifstream md(dir_ / "memory-study.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  const std::string text = text_of(dir_ / "memory-study.md");
   EXPECT_NE(text.find("| `cubic8_xy` | 2 |"), std::string::npos) << text;
   EXPECT_EQ(text.find("**no**"), std::string::npos) << "an image differs from the ideal's";
   EXPECT_TRUE(fs::exists(dir_ / "memory-study" / "row_misses.svg"));
@@ -474,13 +483,10 @@ TEST_F(RayStudy, TinyRunWritesTablesAndResumes) {
   const auto first = dmvr::test::run_command(cmd);
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("3 points, 0 already"), std::string::npos) << first.output;
-  std::ifstream csv(dir_ / "ray-study" / "results.csv");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  const std::vector<std::string> lines = lines_of(dir_ / "ray-study" / "results.csv");
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0].rfind("volume,view,memory,ray_slots,cycles,", 0), 0u) << lines[0];
-  std::ifstream md(dir_ / "ray-study.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  const std::string text = text_of(dir_ / "ray-study.md");
   EXPECT_NE(text.find("| 4 | 2 |"), std::string::npos) << text;  // R = 4 over both views
   EXPECT_NE(text.find("| yes |"), std::string::npos) << text;
   EXPECT_EQ(text.find("**no**"), std::string::npos) << "an image differs from R = 1's";
