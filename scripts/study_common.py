@@ -1,5 +1,5 @@
-"""What the RTL studies share (scripts/memory-study, scripts/ray-study): the volumes and views,
-the scene of a point, one `dmvr render --model rtl` with its statistics, resumable CSV files
+"""What the studies share (scripts/memory-study, ray-study, leap-study): the volumes and views,
+the scene of a point, one `dmvr render` with its statistics, resumable CSV files
 and grouped bar charts."""
 import csv
 import hashlib
@@ -36,8 +36,10 @@ def dmvr_program(study):
     return dmvr
 
 
-def scene_for(volume, azimuth, size, directory):
-    base, patch = VOLUMES[volume]
+def scene_for(volume, azimuth, size, directory, volumes=VOLUMES, hardware=None):
+    """The scene of `volume` (a key of `volumes`) at `azimuth`, size x size pixels, with the
+    `hardware` block if given, written into `directory`."""
+    base, patch = volumes[volume]
     base_path = os.path.join(ROOT, "assets", "scenes", base)
     with open(base_path) as f:
         scene = json.load(f)
@@ -50,17 +52,19 @@ def scene_for(volume, azimuth, size, directory):
         scene.setdefault(key, {}).update(value)
     scene["camera"].update({"width": size, "height": size})
     scene["camera"]["orbit"].update({"azimuth": azimuth, "elevation": ELEVATION})
+    if hardware:
+        scene["hardware"] = hardware
     path = os.path.join(directory, f"{volume}_{azimuth}.json")
     with open(path, "w") as f:
         json.dump(scene, f)
     return path
 
 
-def render_rtl(study, dmvr, scene, options, directory):
-    """`dmvr render SCENE --model rtl OPTIONS`: its --stats and the image's MD5."""
+def render(study, dmvr, scene, options, directory, model="rtl"):
+    """`dmvr render SCENE --model MODEL OPTIONS`: its --stats and the image's MD5."""
     image = os.path.join(directory, "out.png")
     stats_file = os.path.join(directory, "stats.json")
-    cmd = [dmvr, "render", scene, "--model", "rtl", "-o", image, "--stats", stats_file] + options
+    cmd = [dmvr, "render", scene, "--model", model, "-o", image, "--stats", stats_file] + options
     done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         sys.exit(f"{study}: {' '.join(cmd)} failed:\n{done.stderr}")

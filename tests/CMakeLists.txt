@@ -12,6 +12,7 @@ add_subdirectory(unit)
 add_subdirectory(unit/fixed)
 add_subdirectory(unit/mem)
 add_subdirectory(unit/raycast)
+add_subdirectory(unit/skip)
 add_subdirectory(system)
 add_subdirectory(bench)
 

@@ -17,12 +17,25 @@ FixedVolume prepare_fixed_volume(const Volume& volume, GradientFilter filter, co
 FixedRenderer::FixedRenderer(const Scene& scene, const Volume& volume,
                              const FixedVolume& fixed_volume, const Formats& f)
     : registers_(make_frame_registers(scene, volume, fixed_volume.mapping, f)),
-      volume_(fixed_volume) {}
+      volume_(fixed_volume) {
+  if (registers_.subcube_log2 > 0) {
+    const SubcubeGrid grid = subcube_grid(volume_.dims, registers_.subcube_log2);
+    leap_ = occupancy_map(subcube_ranges(volume_.words, volume_.dims, grid, f), grid, registers_);
+  }
+}
 
 RenderResult FixedRenderer::render(const Progress& progress, unsigned threads) const {
   const VoxelMemory memory{volume_.dims, &volume_.words};
-  return render_frame(registers_.width, registers_.height, threads, progress,
-                      [&](int x, int y) { return render_ray_fixed(registers_, memory, x, y); });
+  const OccupancyMap* leap = leap_ ? &*leap_ : nullptr;
+  RenderResult result =
+      render_frame(registers_.width, registers_.height, threads, progress, [&](int x, int y) {
+        return render_ray_fixed(registers_, memory, x, y, leap);
+      });
+  if (leap)
+    result.stats.leap = LeapStats{1u << leap->grid.log2_size,
+                                  static_cast<uint64_t>(leap->grid.size()),
+                                  static_cast<uint64_t>(leap->empty_subcubes)};
+  return result;
 }
 
 }  // namespace dmvr

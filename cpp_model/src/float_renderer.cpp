@@ -206,8 +206,9 @@ uint8_t to_pixel(double c) {
 RenderResult FloatRenderer::render(const Progress& progress, unsigned threads) const {
   return render_frame(view_.width, view_.height, threads, progress, [this](int x, int y) {
     const RayResult r = cast(x, y);
-    PixelResult p{{to_pixel(r.rgba[0]), to_pixel(r.rgba[1]), to_pixel(r.rgba[2])},
-                  static_cast<uint64_t>(r.samples), r.terminated};
+    PixelResult p{.rgb = {to_pixel(r.rgba[0]), to_pixel(r.rgba[1]), to_pixel(r.rgba[2])},
+                  .samples = static_cast<uint64_t>(r.samples),
+                  .terminated = r.terminated};
     return p;
   });
 }

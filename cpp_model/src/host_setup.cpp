@@ -1,6 +1,7 @@
 #include "dmvr/fixed/host_setup.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -195,6 +196,9 @@ FrameRegisters make_frame_registers(const Scene& scene, const Volume& volume,
     }
   }
   r.rsqrt_seed = make_rsqrt_seed(f);
+  if (scene.hardware.space_leaping)
+    r.subcube_log2 = std::countr_zero(static_cast<unsigned>(scene.hardware.subcube_size));
+  r.occupancy_zero = scene.hardware.occupancy_zero;
   return r;
 }
 

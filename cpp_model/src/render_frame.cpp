@@ -12,7 +12,7 @@ RenderResult render_frame(int width, int height, unsigned threads, const Progres
                           const std::function<PixelResult(int px, int py)>& pixel) {
   const auto start = std::chrono::steady_clock::now();
   RenderResult result{Image(width, height), {}};
-  std::vector<uint64_t> row_samples(height, 0), row_terminated(height, 0);
+  std::vector<uint64_t> row_samples(height, 0), row_skipped(height, 0), row_terminated(height, 0);
   std::atomic<int> next_row{0}, rows_done{0};
 
   auto worker = [&] {
@@ -21,6 +21,7 @@ RenderResult render_frame(int width, int height, unsigned threads, const Progres
         const PixelResult p = pixel(x, y);
         std::copy(p.rgb.begin(), p.rgb.end(), result.image.pixel(x, y));
         row_samples[y] += p.samples;
+        row_skipped[y] += p.skipped;
         row_terminated[y] += p.terminated;
       }
       rows_done.fetch_add(1);
@@ -39,6 +40,7 @@ RenderResult render_frame(int width, int height, unsigned threads, const Progres
   result.stats.rays = static_cast<uint64_t>(width) * height;
   for (int y = 0; y < height; ++y) {
     result.stats.samples += row_samples[y];
+    result.stats.skipped_samples += row_skipped[y];
     result.stats.terminated_rays += row_terminated[y];
   }
   result.stats.wall_seconds =

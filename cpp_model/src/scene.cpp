@@ -2,6 +2,7 @@
 // one with their type and range, and rejects whatever keys are left.
 #include "dmvr/scene.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -323,10 +324,19 @@ Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file) 
   {
     ObjectReader h = r.child("hardware");
     h.boolean("reflectance_map", scene.hardware.reflectance_map);
+    h.boolean("space_leaping", scene.hardware.space_leaping);
+    h.integer("subcube_size", scene.hardware.subcube_size, 2, 4096);
+    h.choice("occupancy", scene.hardware.occupancy_zero,
+             {{"classification", false}, {"zero_voxels", true}});
     h.finish();
+    if (!std::has_single_bit(static_cast<unsigned>(scene.hardware.subcube_size)))
+      r.fail_at("hardware.subcube_size", std::to_string(scene.hardware.subcube_size) +
+                                             " is not a power of 2");
   }
   if (scene.hardware.reflectance_map && !scene.shading.enabled)
     r.fail_at("hardware.reflectance_map", "needs a \"shading\" block");
+  if (scene.hardware.space_leaping && scene.mode == RenderMode::mip)
+    r.fail_at("hardware.space_leaping", "has no effect in mode mip (it takes every sample)");
   r.finish();
   return scene;
 }

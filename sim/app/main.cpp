@@ -123,6 +123,12 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
             {"rays", s.rays},
             {"samples", s.samples},
             {"terminated_rays", s.terminated_rays}};
+  if (s.leap) {
+    j["subcube_size"] = s.leap->subcube_size;
+    j["subcubes"] = s.leap->subcubes;
+    j["empty_subcubes"] = s.leap->empty_subcubes;
+    j["skipped_samples"] = s.skipped_samples;
+  }
   if (s.hardware) {
     const dmvr::HardwareStats& h = *s.hardware;
     j["ray_slots"] = h.ray_slots;

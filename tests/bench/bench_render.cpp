@@ -1,4 +1,5 @@
-// Model throughput at the example scenes' 256x256, one thread and two:
+// Model throughput at the example scenes' 256x256, one thread and two (the fixed model also with
+// space leaping):
 //   build/bin/dmvr_bench_render [--benchmark_filter=fixed]
 // Wall time per frame and samples per second (counter "samples_per_s"; per core = divided by
 // the thread count given as the benchmark's argument).
@@ -38,13 +39,23 @@ void float_model(benchmark::State& state, const std::string& name) {
   report(state, [&](unsigned threads) { return renderer.render({}, threads); });
 }
 
-void fixed_model(benchmark::State& state, const std::string& name) {
-  const dmvr::Scene scene = scene_named(name);
+void fixed_frames(benchmark::State& state, const dmvr::Scene& scene) {
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   const dmvr::FixedVolume xv =
       dmvr::prepare_fixed_volume(volume, scene.volume.gradient, dmvr::kDefaultFormats);
   const dmvr::FixedRenderer renderer(scene, volume, xv, dmvr::kDefaultFormats);
   report(state, [&](unsigned threads) { return renderer.render({}, threads); });
+}
+
+void fixed_model(benchmark::State& state, const std::string& name) {
+  fixed_frames(state, scene_named(name));
+}
+
+// With space leaping over sub-cubes of 16 (the same image, fewer samples composited).
+void fixed_model_leaping(benchmark::State& state, const std::string& name) {
+  dmvr::Scene scene = scene_named(name);
+  scene.hardware.space_leaping = true;
+  fixed_frames(state, scene);
 }
 
 #define DMVR_BENCH(model, label, file)                                                  \
@@ -53,6 +64,7 @@ void fixed_model(benchmark::State& state, const std::string& name) {
 DMVR_BENCH(float_model, neghip_persp, "volume_neghip_persp.json")
 DMVR_BENCH(float_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(fixed_model, neghip_persp, "volume_neghip_persp.json")
+DMVR_BENCH(fixed_model_leaping, neghip_persp, "volume_neghip_persp.json")
 DMVR_BENCH(fixed_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(float_model, default, "default.json")
 DMVR_BENCH(fixed_model, default, "default.json")

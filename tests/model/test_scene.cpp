@@ -64,7 +64,8 @@ TEST(Scene, ReadsEveryKey) {
     "sampling": {"step": 0.25}, "mode": "mip", "early_ray_termination": 0.5,
     "exact": {"per_ray_view": true, "analytic_specular": true, "transfer_function": true,
               "lighting": true},
-    "hardware": {"reflectance_map": true}})");
+    "hardware": {"reflectance_map": true, "space_leaping": false, "subcube_size": 32,
+                 "occupancy": "zero_voxels"}})");
   const dmvr::Scene s = dmvr::parse_scene(doc, "t.json");
   EXPECT_EQ(s.volume.size, glm::ivec3(41, 42, 43));
   EXPECT_EQ(s.volume.bits, 16);
@@ -82,6 +83,9 @@ TEST(Scene, ReadsEveryKey) {
   EXPECT_TRUE(s.exact.per_ray_view && s.exact.analytic_specular && s.exact.transfer_function &&
               s.exact.lighting);
   EXPECT_TRUE(s.hardware.reflectance_map);
+  EXPECT_FALSE(s.hardware.space_leaping);
+  EXPECT_EQ(s.hardware.subcube_size, 32);
+  EXPECT_TRUE(s.hardware.occupancy_zero);
   EXPECT_TRUE(s.intervals.empty());
   EXPECT_FALSE(s.gradient_modulation);
 }
@@ -144,6 +148,11 @@ TEST(Scene, EveryMistakeNamesItsKey) {
       {R"({"exact": {"per_ray_view": 1}})", {"exact.per_ray_view", "true or false"}},
       {R"({"hardware": {"pipelines": 4}})", {"hardware.pipelines", "unknown key"}},
       {R"({"hardware": {"reflectance_map": true}})", {"hardware.reflectance_map", "shading"}},
+      {R"({"hardware": {"space_leaping": true, "subcube_size": 12}})", {"hardware.subcube_size", "power of 2"}},
+      {R"({"hardware": {"subcube_size": 1}})", {"hardware.subcube_size", "out of range"}},
+      {R"({"hardware": {"subcube_size": 8192}})", {"hardware.subcube_size", "out of range"}},
+      {R"({"hardware": {"space_leaping": true}, "mode": "mip"})", {"hardware.space_leaping", "mip"}},
+      {R"({"hardware": {"occupancy": "empty"}})", {"hardware.occupancy", "zero_voxels"}},
       {R"({"exact": {"lighting": 0}})", {"exact.lighting", "true or false"}},
       {R"({"volume": {"synthetic": "torus"}})", {"volume.synthetic", "torus"}},
       {R"({"volume": {"synthetic": "sphere", "size": 0}})", {"volume.size"}},

@@ -143,6 +143,44 @@ TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
   }
 }
 
+// Space leaping in the fixed model: the same image, the map's figures in --stats, and samples +
+// skipped_samples the samples without leaping; the rtl model refuses it (not built yet) with
+// one error and no output.
+TEST_F(Cli, SpaceLeapingKeepsTheImageAndReportsTheMap) {
+  const std::string leap = write_scene("leap.json", R"({
+    "volume": {"synthetic": "sphere", "size": 24},
+    "camera": {"projection": "parallel", "width": 32, "height": 24},
+    "transfer_function": {"points": [[0, 0,0,0,0], [100, 0,0,0,0], [255, 1,1,1,1]]},
+    "hardware": {"space_leaping": true, "subcube_size": 4}
+  })");
+  const std::string same = write_scene("same.json", R"({
+    "volume": {"synthetic": "sphere", "size": 24},
+    "camera": {"projection": "parallel", "width": 32, "height": 24},
+    "transfer_function": {"points": [[0, 0,0,0,0], [100, 0,0,0,0], [255, 1,1,1,1]]}
+  })");
+  for (const auto& [scene, name] : {std::pair{leap, std::string("leap")}, {same, "same"}}) {
+    const CommandResult r = run("render " + scene + " --model fixed -o " + path(name + ".png") +
+                                " --stats " + path(name + "_stats.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  EXPECT_EQ(dmvr::read_image(path("leap.png")).rgb, dmvr::read_image(path("same.png")).rgb);
+  const auto with = nlohmann::json::parse(std::ifstream(path("leap_stats.json")));
+  const auto without = nlohmann::json::parse(std::ifstream(path("same_stats.json")));
+  EXPECT_EQ(with["subcube_size"], 4);
+  EXPECT_EQ(with["subcubes"], 6 * 6 * 6);
+  EXPECT_GT(with["empty_subcubes"].get<long>(), 0);
+  EXPECT_LT(with["empty_subcubes"].get<long>(), 6 * 6 * 6);
+  EXPECT_GT(with["skipped_samples"].get<long>(), 0);
+  EXPECT_EQ(with["samples"].get<long>() + with["skipped_samples"].get<long>(),
+            without["samples"].get<long>());
+  EXPECT_FALSE(without.contains("skipped_samples"));
+
+  const CommandResult r = run("render " + leap + " --model rtl -o " + path("rtl.png"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("hardware.space_leaping"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("rtl.png")));
+}
+
 TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
   // 4x4x4 bytes promised, 10 delivered.
   std::ofstream(path("bad.nhdr")) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\n"

@@ -205,6 +205,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--time", type=int, default=0, metavar="N",
+                    help="also render N more frames and print the mapper's median time per "
+                         "frame (vtkFixedPointVolumeRayCastMapper's GetTimeToDraw, one thread)")
+    ap.add_argument("--shade", action="store_true",
+                    help="shade with VTK's lighting (for --time beside a shaded dmvr scene; "
+                         "the image check is unshaded)")
     ap.add_argument("--via-window", action="store_true",
                     help="write the window as VTK displays it instead of the mapper's "
                          "ray-cast image (adds VTK's texture-display resampling)")
@@ -243,7 +249,7 @@ def main():
     prop.SetScalarOpacity(opacity)
     prop.SetScalarOpacityUnitDistance(min_spacing)
     prop.SetInterpolationTypeToLinear()
-    prop.ShadeOff()
+    prop.SetShade(1 if args.shade else 0)
 
     mapper = vtkFixedPointVolumeRayCastMapper()
     mapper.SetInputConnection(source.GetOutputPort())
@@ -292,6 +298,16 @@ def main():
     window.Render()
     if abs(cam.GetClippingRange()[0] - near) > 1e-9 * max(1.0, near):
         fail(f"VTK changed the clipping range to {cam.GetClippingRange()}", 1)
+
+    if args.time > 0:
+        times = []
+        for _ in range(args.time):
+            volume.Modified()  # cast every ray again
+            window.Render()
+            times.append(mapper.GetTimeToDraw())
+        times.sort()
+        print(json.dumps({"vtk_seconds_per_frame": times[len(times) // 2],
+                          "frames": len(times)}))
 
     if args.via_window:
         write_window_png(window, args.output)

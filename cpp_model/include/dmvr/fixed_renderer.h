@@ -1,12 +1,15 @@
 // The `fixed` model: the host set-up of docs/interfaces.md §8.1 and §8.4, then the integer
-// pipeline (fixed/pipeline.h) for every pixel.
+// pipeline (fixed/pipeline.h) for every pixel; with space leaping, the sub-cube ranges of the
+// loaded volume and the frame's occupancy map first (fixed/space_leap.h).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "dmvr/fixed/frame_registers.h"
 #include "dmvr/fixed/host_setup.h"
+#include "dmvr/fixed/space_leap.h"
 #include "dmvr/formats.h"
 #include "dmvr/render_frame.h"
 #include "dmvr/scene.h"
@@ -32,6 +35,7 @@ class FixedRenderer {
  private:
   FrameRegisters registers_;
   const FixedVolume& volume_;
+  std::optional<OccupancyMap> leap_;
 };
 
 }  // namespace dmvr

@@ -47,9 +47,17 @@ struct HardwareStats {
   std::optional<MemoryStats> memory;
 };
 
+// Space leaping over one frame: the occupancy map's sub-cubes (docs/interfaces.md §11).
+struct LeapStats {
+  unsigned subcube_size = 0;  // voxels per axis
+  uint64_t subcubes = 0, empty_subcubes = 0;
+};
+
 struct RenderStats {
   double wall_seconds = 0.0;
   uint64_t rays = 0, samples = 0, terminated_rays = 0;
+  uint64_t skipped_samples = 0;  // leaped over by space leaping
+  std::optional<LeapStats> leap;
   std::optional<HardwareStats> hardware;
 };
 

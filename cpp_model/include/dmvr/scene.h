@@ -74,6 +74,9 @@ struct ExactSwitches {
 // Options of the hardware that change its algorithm (the `hardware` block).
 struct HardwareOptions {
   bool reflectance_map = false;  // illumination from a cube map indexed by the normal
+  bool space_leaping = false;    // leap over empty sub-cubes (the image is the same)
+  int subcube_size = 16;         // voxels per axis of a sub-cube, a power of 2
+  bool occupancy_zero = false;   // empty sub-cubes are those of zero voxels only
 };
 
 struct Scene {

@@ -7,6 +7,7 @@
 #include "dmvr/fixed/ray_caster.h"
 #include "dmvr/fixed/reflectance_map.h"
 #include "dmvr/fixed/sample_address.h"
+#include "dmvr/fixed/space_leap.h"
 #include "dmvr/fixed/surface_normal.h"
 
 namespace dmvr {
@@ -23,10 +24,25 @@ Neighbourhood fetch(const FrameRegisters& regs, const VoxelMemory& memory, const
   return {memory.read_neighbours(neighbour_box(address.base, regs.vol_dim)), address.weight};
 }
 
+// The samples the ray leaps over from lattice index k (space_leap.h's rule), 0 if none: up to
+// the exit of an empty sub-cube, never past k_last.
+int64_t leap_at(const FixedRay& ray, int64_t k, int64_t last, const OccupancyMap& map,
+                const FrameRegisters& regs) {
+  if (k >= last) return 0;
+  const int F = regs.formats.pos_frac;
+  const Vec3i p = sample_position(ray, k);
+  const Vec3i c = map.subcube_of(p, F);
+  if (!map.empty(c)) return 0;
+  // Interval mode composites the sample that enters the sub-cube.
+  if (regs.intervals && (k == ray.k_first || map.subcube_of(sample_position(ray, k - 1), F) != c))
+    return 0;
+  return std::min(leap_count(p, ray.step, map.grid.log2_size, regs.formats), last - k);
+}
+
 }  // namespace
 
 PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memory, int px,
-                                int py) {
+                             int py, const OccupancyMap* leap) {
   PixelResult out;
   const FixedRay ray = cast_ray(regs, px, py);
   const int64_t last = ray.k_first + ray.count - 1;
@@ -44,6 +60,11 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
   Accumulator acc;
   int64_t previous = 0;
   for (int64_t k = ray.k_first; k <= last; ++k) {
+    // Leaps until the sample at k is one the ray composites.
+    for (int64_t skipped; leap && (skipped = leap_at(ray, k, last, *leap, regs)) > 0;) {
+      out.skipped += static_cast<uint64_t>(skipped);
+      k += skipped;
+    }
     const Neighbourhood n = fetch(regs, memory, sample_position(ray, k));
     const int64_t density = interpolate_density(n.words, n.weight, regs.formats);
     TfEntry tf = classify(density, k == ray.k_first ? density : previous, regs);

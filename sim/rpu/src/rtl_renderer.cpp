@@ -320,6 +320,10 @@ const std::vector<MemoryOrganisation>& rtl_organisations() {
 RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats& formats,
                         const RtlOptions& options, const Progress& progress) {
   if (options.memory_latency < 1) throw Error("rtl: the memory latency must be at least 1");
+  if (scene.hardware.space_leaping)
+    throw Error(scene.path.string() +
+                ": hardware.space_leaping: the RTL does not leap yet (issue 7); render it with "
+                "--model fixed");
   const RayIssue& rays = options.rays;
   if (rays.slots < 1 || rays.slots > RAY_SLOTS_MAX) {
     throw Error("rtl: " + std::to_string(rays.slots) + " rays in flight; 1 to " +

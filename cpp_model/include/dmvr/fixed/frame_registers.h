@@ -51,6 +51,8 @@ struct FrameRegisters {
   std::vector<int64_t> refl_diffuse;   // 6·(2^M + 1)^2 entries, u(NF+2).NF
   std::vector<int64_t> refl_specular;  // the same, u(NF+1).NF
   std::vector<int64_t> rsqrt_seed;     // 3 * 2^(S-2) entries, u(R+1).R
+  int subcube_log2 = 0;                // space leaping over sub-cubes of 2^L voxels (§11); 0 off
+  bool occupancy_zero = false;         // empty sub-cubes: all voxels 0, not the classification
 };
 
 }  // namespace dmvr

@@ -9,6 +9,7 @@
 
 #include "dmvr/fixed/frame_registers.h"
 #include "dmvr/fixed/sample_address.h"
+#include "dmvr/fixed/space_leap.h"
 #include "dmvr/pixel_result.h"
 
 namespace dmvr {
@@ -34,7 +35,9 @@ struct VoxelMemory {
   }
 };
 
+// With `leap` (composite mode only), the ray leaps over the samples of empty sub-cubes
+// (fixed/space_leap.h); the image is the same.
 PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memory, int px,
-                                int py);
+                             int py, const OccupancyMap* leap = nullptr);
 
 }  // namespace dmvr
