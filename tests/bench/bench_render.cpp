@@ -1,5 +1,5 @@
 // Model throughput at the example scenes' 256x256, one thread and two (the fixed model also with
-// space leaping):
+// space leaping over sub-cubes of 16, 8, 4 and 2):
 //   build/bin/dmvr_bench_render [--benchmark_filter=fixed]
 // Wall time per frame and samples per second (counter "samples_per_s"; per core = divided by
 // the thread count given as the benchmark's argument).
@@ -51,10 +51,11 @@ void fixed_model(benchmark::State& state, const std::string& name) {
   fixed_frames(state, scene_named(name));
 }
 
-// With space leaping over sub-cubes of 16 (the same image, fewer samples composited).
-void fixed_model_leaping(benchmark::State& state, const std::string& name) {
+// With space leaping over sub-cubes of `size` (the same image, fewer samples composited).
+void fixed_model_leaping(benchmark::State& state, const std::string& name, int size) {
   dmvr::Scene scene = scene_named(name);
   scene.hardware.space_leaping = true;
+  scene.hardware.subcube_size = size;
   fixed_frames(state, scene);
 }
 
@@ -64,7 +65,13 @@ void fixed_model_leaping(benchmark::State& state, const std::string& name) {
 DMVR_BENCH(float_model, neghip_persp, "volume_neghip_persp.json")
 DMVR_BENCH(float_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(fixed_model, neghip_persp, "volume_neghip_persp.json")
-DMVR_BENCH(fixed_model_leaping, neghip_persp, "volume_neghip_persp.json")
+#define DMVR_BENCH_LEAP(label, file, size)                                                 \
+  BENCHMARK_CAPTURE(fixed_model_leaping, label, std::string(file), size)                   \
+      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+DMVR_BENCH_LEAP(neghip_persp_16, "volume_neghip_persp.json", 16)
+DMVR_BENCH_LEAP(neghip_persp_8, "volume_neghip_persp.json", 8)
+DMVR_BENCH_LEAP(neghip_persp_4, "volume_neghip_persp.json", 4)
+DMVR_BENCH_LEAP(neghip_persp_2, "volume_neghip_persp.json", 2)
 DMVR_BENCH(fixed_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(float_model, default, "default.json")
 DMVR_BENCH(fixed_model, default, "default.json")

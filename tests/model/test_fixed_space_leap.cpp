@@ -1,12 +1,13 @@
 // Sub-cube space leaping in the fixed model (cpp_model/include/dmvr/fixed/space_leap.h,
-// docs/interfaces.md §11): the skip calculator's count is the brute-force count; a sub-cube's
-// range holds every density its samples read; an empty sub-cube's samples are transparent for
-// any table and intervals; and leaping leaves every pixel and termination as they were, with
-// composited + leaped samples equal to the samples without leaping and the leaped ones exactly
-// those of the rule (counted sample by sample), on the example scenes and at
-// the extremes (axis-aligned rays on sub-cube faces, rays along edges and through corners, a
-// transfer function opaque at one density only, sub-cubes of 2 and of the whole volume), in
-// every configuration.
+// docs/interfaces.md §11), in every configuration:
+//   - the skip calculator's walk gives each position's sub-cube and exit;
+//   - a sub-cube's range holds every density its samples read;
+//   - an empty sub-cube's samples are transparent for any table and intervals;
+//   - leaping leaves every pixel and termination as they were, composited + leaped samples are
+//     the samples without leaping, and the leaped ones are exactly those of the rule (counted
+//     sample by sample), on the example scenes and at the extremes (axis-aligned rays on
+//     sub-cube faces, rays along edges and through corners, a transfer function opaque at one
+//     density only, sub-cubes of 2 and of the whole volume).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -66,45 +67,71 @@ class SpaceLeap : public ::testing::TestWithParam<std::string> {
   }
 };
 
-// The brute-force count: lattice samples from p on while the sub-cube stays p's.
-int64_t walk_count(const Vec3i& p, const Vec3i& step, int L, const Formats& f) {
-  const unsigned sh = static_cast<unsigned>(f.pos_frac + L);
-  int64_t n = 0;
-  for (Vec3i q = p;; ++n) {
-    for (int a = 0; a < 3; ++a)
-      if (q[a] >> sh != p[a] >> sh) return n;
-    for (int a = 0; a < 3; ++a) q[a] += step[a];
-  }
-}
-
-TEST_P(SpaceLeap, FixedLeapCountIsTheWalkedCount) {
+// The walk against the positions themselves: along random rays (origins before, inside and
+// after the grid, on sub-cube faces and one unit beside them; steps of 1/64 to 2 voxels per
+// axis, some axes 0), seeking one sample at a time and leaping to the exit, the sub-cube is the
+// position's and the exit is the first index whose position lies in another sub-cube.
+TEST_P(SpaceLeap, FixedSubcubeWalkIsThePositionsSubcube) {
   std::mt19937_64 rng = make_rng();
   const int64_t one = int64_t{1} << f.pos_frac;
-  int64_t longest = 0;
-  for (int i = 0; i < 10000; ++i) {
+  int64_t longest = 0, leaps = 0;
+  for (int i = 0; i < 3000; ++i) {
     const int L = static_cast<int>(uniform(rng, 1, std::min(f.dim_bits, 5)));
     const int64_t cube = one << L;
-    Vec3i p{}, step{};
+    const dmvr::SubcubeGrid grid = dmvr::subcube_grid({1 << f.dim_bits, 1 << f.dim_bits,
+                                                       1 << f.dim_bits}, L);
+    dmvr::FixedRay ray;
     for (int a = 0; a < 3; ++a) {
-      // On a face, one unit inside it, or anywhere; steps of 1/64 to 2 voxels, some axes zero.
+      if (uniform(rng, 0, 3) > 0)
+        ray.step[a] = uniform(rng, one >> 6, 2 * one) * (uniform(rng, 0, 1) ? 1 : -1);
+      // Start on a face, one unit inside it, or anywhere, within four sub-cubes of 0.
       const int64_t base = uniform(rng, 0, 3) * cube;
       switch (uniform(rng, 0, 3)) {
-        case 0: p[a] = base; break;
-        case 1: p[a] = base + cube - 1; break;
-        case 2: p[a] = base + uniform(rng, 0, 1) * (cube - 2) + 1; break;
-        default: p[a] = base + uniform(rng, 0, cube - 1);
+        case 0: ray.origin[a] = base; break;
+        case 1: ray.origin[a] = base + cube - 1; break;
+        case 2: ray.origin[a] = base + 1; break;
+        default: ray.origin[a] = base + uniform(rng, 0, cube - 1);
       }
-      if (uniform(rng, 0, 3) > 0)
-        step[a] = uniform(rng, one >> 6, 2 * one) * (uniform(rng, 0, 1) ? 1 : -1);
     }
-    if (step == Vec3i{}) step[uniform(rng, 0, 2)] = one;
-    const int64_t n = dmvr::leap_count(p, step, L, f);
-    ASSERT_EQ(n, walk_count(p, step, L, f))
-        << "p " << p[0] << " " << p[1] << " " << p[2] << " step " << step[0] << " " << step[1]
-        << " " << step[2] << " L " << L;
-    longest = std::max(longest, n);
+    if (ray.step == Vec3i{}) ray.step[uniform(rng, 0, 2)] = one;
+    // The samples from k_first while every position stays in the grid's first four sub-cubes
+    // (and at or above 0).
+    ray.k_first = uniform(rng, 0, 3);
+    for (int a = 0; a < 3; ++a) ray.origin[a] -= ray.k_first * ray.step[a];
+    int64_t end = ray.k_first;
+    auto inside = [&](int64_t k) {
+      const Vec3i p = dmvr::sample_position(ray, k);
+      for (int a = 0; a < 3; ++a)
+        if (p[a] < 0 || p[a] >= 4 * cube) return false;
+      return true;
+    };
+    while (end - ray.k_first < 5000 && inside(end + 1)) ++end;
+    ray.count = end - ray.k_first + 1;
+    OccupancyMap map;
+    map.grid = grid;
+    auto subcube = [&](int64_t k) {
+      return map.subcube_of(dmvr::sample_position(ray, k), f.pos_frac);
+    };
+    dmvr::SubcubeWalk walk(ray, grid, f);
+    int64_t exit = ray.k_first;  // the first index past k's sub-cube (found by walking)
+    for (int64_t k = ray.k_first; k <= end;) {
+      walk.seek(k);
+      ASSERT_EQ(walk.subcube(), subcube(k)) << "ray " << i << " at k " << k;
+      if (k >= exit) {
+        for (exit = k; exit <= end && subcube(exit) == subcube(k);) ++exit;
+        longest = std::max(longest, exit - k);
+      }
+      if (exit <= end) ASSERT_EQ(walk.exit(), exit) << "ray " << i << " at k " << k;
+      if (uniform(rng, 0, 1)) {
+        k = std::min(walk.exit(), end + 1);
+        ++leaps;
+      } else {
+        ++k;
+      }
+    }
   }
   EXPECT_GT(longest, 64) << "the steps should cross long sub-cubes too";
+  EXPECT_GT(leaps, 1000);
 }
 
 // Ranges against the sub-cube's voxels read directly, and against every sample's neighbours.

@@ -1,5 +1,8 @@
 #include "dmvr/fixed/pipeline.h"
 
+#include <algorithm>
+#include <optional>
+
 #include "dmvr/fixed/classify.h"
 #include "dmvr/fixed/composite.h"
 #include "dmvr/fixed/illuminate.h"
@@ -24,21 +27,6 @@ Neighbourhood fetch(const FrameRegisters& regs, const VoxelMemory& memory, const
   return {memory.read_neighbours(neighbour_box(address.base, regs.vol_dim)), address.weight};
 }
 
-// The samples the ray leaps over from lattice index k (space_leap.h's rule), 0 if none: up to
-// the exit of an empty sub-cube, never past k_last.
-int64_t leap_at(const FixedRay& ray, int64_t k, int64_t last, const OccupancyMap& map,
-                const FrameRegisters& regs) {
-  if (k >= last) return 0;
-  const int F = regs.formats.pos_frac;
-  const Vec3i p = sample_position(ray, k);
-  const Vec3i c = map.subcube_of(p, F);
-  if (!map.empty(c)) return 0;
-  // Interval mode composites the sample that enters the sub-cube.
-  if (regs.intervals && (k == ray.k_first || map.subcube_of(sample_position(ray, k - 1), F) != c))
-    return 0;
-  return std::min(leap_count(p, ray.step, map.grid.log2_size, regs.formats), last - k);
-}
-
 }  // namespace
 
 PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memory, int px,
@@ -59,11 +47,19 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
   }
   Accumulator acc;
   int64_t previous = 0;
+  std::optional<SubcubeWalk> walk;
+  if (leap && ray.count > 0) walk.emplace(ray, leap->grid, regs.formats);
+  bool empty = walk && leap->empty(walk->subcube());  // the walk's current sub-cube
   for (int64_t k = ray.k_first; k <= last; ++k) {
-    // Leaps until the sample at k is one the ray composites.
-    for (int64_t skipped; leap && (skipped = leap_at(ray, k, last, *leap, regs)) > 0;) {
-      out.skipped += static_cast<uint64_t>(skipped);
-      k += skipped;
+    // Leaps over the samples of empty sub-cubes (space_leap.h's rule): from k to the sub-cube's
+    // exit, never past k_last; in interval mode not from the sample entering the sub-cube.
+    while (walk && k < last) {
+      const bool entered = walk->seek(k);
+      if (entered) empty = leap->empty(walk->subcube());
+      if (!empty || (regs.intervals && (k == ray.k_first || entered))) break;
+      const int64_t to = std::min(walk->exit(), last);
+      out.skipped += static_cast<uint64_t>(to - k);
+      k = to;
     }
     const Neighbourhood n = fetch(regs, memory, sample_position(ray, k));
     const int64_t density = interpolate_density(n.words, n.weight, regs.formats);

@@ -78,17 +78,28 @@ OccupancyMap occupancy_map(const std::vector<DensityRange>& ranges, const Subcub
   return map;
 }
 
-int64_t leap_count(const Vec3i& p, const Vec3i& step, int log2_size, const Formats& f) {
-  const unsigned sh = static_cast<unsigned>(f.pos_frac + log2_size);
-  int64_t further = (int64_t{1} << 62) - 1;  // samples after p still inside, over every axis
+SubcubeWalk::SubcubeWalk(const FixedRay& ray, const SubcubeGrid& grid, const Formats& f) {
+  const unsigned sh = static_cast<unsigned>(f.pos_frac + grid.log2_size);
+  const int64_t whole = int64_t{1} << sh;
+  const Vec3i p = sample_position(ray, ray.k_first);
   for (int a = 0; a < 3; ++a) {
-    if (step[a] == 0) continue;
-    const int64_t lo = (p[a] >> sh) << sh;
-    const int64_t distance = step[a] > 0 ? lo + (int64_t{1} << sh) - 1 - p[a] : p[a] - lo;
-    const uint64_t steps = divide_magnitudes(distance, step[a]).quotient;
-    further = std::min(further, static_cast<int64_t>(steps));
+    subcube_[a] = p[a] >> sh;
+    Axis& x = axes_[a];
+    if (ray.step[a] == 0) continue;
+    x.moves = true;
+    x.up = ray.step[a] > 0;
+    x.s = x.up ? ray.step[a] : -ray.step[a];
+    // N >= 0: p(k_first) lies in the sub-cube, and o = p(k_first) - k_first·step.
+    const int64_t n =
+        x.up ? (subcube_[a] + 1) * whole - ray.origin[a] : ray.origin[a] - subcube_[a] * whole;
+    const UnsignedQuotient at = divide_magnitudes(n, x.s);
+    const UnsignedQuotient per = divide_magnitudes(whole, x.s);
+    x.q = static_cast<int64_t>(at.quotient);
+    x.r = static_cast<int64_t>(at.remainder);
+    x.whole_q = static_cast<int64_t>(per.quotient);
+    x.whole_r = static_cast<int64_t>(per.remainder);
   }
-  return further + 1;
+  update_exit();
 }
 
 }  // namespace dmvr

@@ -7,8 +7,7 @@
 // largest density over those voxels is recorded (`subcube_ranges`); per frame the occupancy map
 // marks a sub-cube empty when no density in its range can classify with non-zero opacity
 // (`occupancy_map`), so every sample in an empty sub-cube is transparent. The skip calculator
-// (`leap_count`) gives the exact number of lattice samples from a position to the exit of its
-// sub-cube.
+// (`SubcubeWalk`) gives the exact lattice index at which a ray leaves its sub-cube.
 //
 // Which samples a ray leaps over (the architectural rule; k_last is never skipped so every
 // ray keeps its last beat):
@@ -28,6 +27,7 @@
 #include <vector>
 
 #include "dmvr/fixed/frame_registers.h"
+#include "dmvr/fixed/ray_caster.h"
 
 namespace dmvr {
 
@@ -83,10 +83,55 @@ struct OccupancyMap {
 OccupancyMap occupancy_map(const std::vector<DensityRange>& ranges, const SubcubeGrid& grid,
                            const FrameRegisters& regs);
 
-// The number of lattice samples p, p + step, p + 2·step, ... in p's sub-cube (>= 1):
-// 1 + min over axes with step_a != 0 of floor(d_a / |step_a|), d_a the distance from p_a to
-// the sub-cube's last position on the side the ray moves to (hi_a − p_a or p_a − lo_a, with
-// lo_a = c_a·2^(F+L), hi_a = lo_a + 2^(F+L) − 1); 2^62 when every step is 0.
-int64_t leap_count(const Vec3i& p, const Vec3i& step, int log2_size, const Formats& f);
+// The skip calculator: a ray's walk through the sub-cube grid. Per axis with step_a != 0 it
+// keeps the sub-cube coordinate c_a of lattice index k and the first index outside it,
+// exit_a = ceil(N_a / s_a) for s_a > 0 (N_a = (c_a + 1)·2^(F+L) − o_a) and floor(N_a / |s_a|) + 1
+// for s_a < 0 (N_a = o_a − c_a·2^(F+L)), as N_a = q_a·|s_a| + r_a. Crossing into the next
+// sub-cube adds 2^(F+L) to N_a: q_a += Q_a, r_a += R_a (with a carry) for the ray's
+// Q_a, R_a = divmod(2^(F+L), |s_a|), so after the ray's set-up (two divisions per axis) a walk
+// needs none. exit() = min_a exit_a is exact: the samples k .. exit() − 1 are the ones in k's
+// sub-cube.
+class SubcubeWalk {
+ public:
+  // At lattice index k_first of a ray with samples (count > 0).
+  SubcubeWalk(const FixedRay& ray, const SubcubeGrid& grid, const Formats& f);
+  // Moves to lattice index k, k at or after the last one (a leap may cross sub-cubes); true if
+  // k lies in another sub-cube than the last index did.
+  bool seek(int64_t k) {
+    if (k < exit_) return false;  // once per sample: one compare while inside
+    for (int a = 0; a < 3; ++a)
+      while (axes_[a].moves && k >= axes_[a].exit()) axes_[a].advance(subcube_[a]);
+    update_exit();
+    return true;
+  }
+  const Vec3i& subcube() const { return subcube_; }
+  int64_t exit() const { return exit_; }
+
+ private:
+  void update_exit() {
+    exit_ = kNever;
+    for (const Axis& x : axes_)
+      if (x.moves && x.exit() < exit_) exit_ = x.exit();
+  }
+  static constexpr int64_t kNever = int64_t{1} << 62;
+  struct Axis {
+    bool moves = false, up = false;    // step_a != 0, step_a > 0
+    int64_t q = 0, r = 0, s = 0;       // N = q·s + r, s = |step_a|
+    int64_t whole_q = 0, whole_r = 0;  // divmod(2^(F+L), s)
+    int64_t exit() const { return up ? q + (r != 0) : q + 1; }
+    void advance(int64_t& c) {
+      c += up ? 1 : -1;
+      q += whole_q;
+      r += whole_r;
+      if (r >= s) {
+        ++q;
+        r -= s;
+      }
+    }
+  };
+  Vec3i subcube_{};
+  Axis axes_[3];
+  int64_t exit_ = kNever;  // min over the axes
+};
 
 }  // namespace dmvr
