@@ -20,7 +20,8 @@
 //   class_mode_i (1: intervals), interval_count_i [4] (1..8), interval_lo_i, interval_hi_i
 //   [8 × (D+W+1)] (interval 0 at the LSB), zero_i: sampled throughout the build.
 //   tf_we_i, tf_addr_i [D], tf_opaque_i: the classification table's writes (between frames),
-//   tf_opaque_i = the entry's opacity != 0.
+//   tf_opaque_i = the entry's opacity != 0. Like the table, the bits are undefined after a reset
+//   until written: a table-mode build needs the whole table written first.
 //   build_i: a pulse starts a build (ignored while busy_o). rng_addr_o, rng_data_i [2D] (lo in
 //   the low bits): the ranges, read with one cycle of latency.
 //   map_addr_i [MapAddrBits], map_empty_o: the last build's bit (1 = empty) of an entry,
