@@ -32,18 +32,20 @@ std::vector<DensityRange> subcube_ranges(const std::vector<uint32_t>& words, con
     for (v[1] = 0; v[1] < vol_dim[1]; ++v[1])
       for (v[0] = 0; v[0] < vol_dim[0]; ++v[0], ++i) {
         const int64_t d = unpack_voxel(words[i], f).density;
-        Vec3i own{}, below{};
+        Vec3i own{};
+        int border = 0;  // the axes where the voxel is a sub-cube's first voxel, not 0
         for (int a = 0; a < 3; ++a) {
           own[a] = v[a] >> grid.log2_size;
-          below[a] = (v[a] & mask) == 0 && v[a] > 0 ? own[a] - 1 : own[a];
+          if ((v[a] & mask) == 0 && v[a] > 0) border |= 1 << a;
         }
-        for (int corner = 0; corner < 8; ++corner) {
-          Vec3i c{};
-          for (int a = 0; a < 3; ++a) c[a] = (corner >> a) & 1 ? below[a] : own[a];
-          // A voxel inside a sub-cube on some axis repeats a corner: updating twice is harmless.
+        // Every subset of those axes once, as dmvr_subcube_ranges walks them: border, ..., 0.
+        for (int corner = border;; corner = (corner - 1) & border) {
+          Vec3i c = own;
+          for (int a = 0; a < 3; ++a) c[a] -= (corner >> a) & 1;
           DensityRange& r = ranges[static_cast<std::size_t>(grid.index(c))];
           r.lo = std::min(r.lo, d);
           r.hi = std::max(r.hi, d);
+          if (corner == 0) break;
         }
       }
   return ranges;
