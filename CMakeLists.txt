@@ -26,13 +26,13 @@ include(cmake/DmvrVerilate.cmake)
 include(cmake/DmvrConfigs.cmake)
 
 # The ray processing unit's HDL, relative to the source tree (after the configuration's
-# dmvr_fixed_pkg): its register map, the stream primitives it uses, and every module of
-# hdl/raycast; dmvr_rpu is the top.
+# dmvr_fixed_pkg): its register map, the sub-cube grid, the stream primitives it uses, and every
+# module of hdl/raycast and hdl/skip; dmvr_rpu is the top.
 file(GLOB DMVR_RPU_MODULES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
-  ${CMAKE_SOURCE_DIR}/hdl/raycast/*.sv)
+  ${CMAKE_SOURCE_DIR}/hdl/raycast/*.sv ${CMAKE_SOURCE_DIR}/hdl/skip/*.sv)
 list(SORT DMVR_RPU_MODULES)
-set(DMVR_RPU_HDL hdl/pkg/dmvr_rpu_pkg.sv hdl/common/dmvr_skid_buffer.sv hdl/common/dmvr_fifo_sync.sv
-  ${DMVR_RPU_MODULES})
+set(DMVR_RPU_HDL hdl/pkg/dmvr_rpu_pkg.sv hdl/pkg/dmvr_skip_pkg.sv hdl/common/dmvr_skid_buffer.sv
+  hdl/common/dmvr_fifo_sync.sv ${DMVR_RPU_MODULES})
 
 add_subdirectory(cpp_model)
 add_subdirectory(sim)

@@ -7,7 +7,7 @@
 
 package dmvr_rpu_pkg;
   localparam int unsigned REG_ADDR_BITS /*verilator public*/ = 8;   // word address
-  localparam int unsigned REG_CONTROL /*verilator public*/ = 0;     // w: bit 0 start; r: status
+  localparam int unsigned REG_CONTROL /*verilator public*/ = 0;     // w: CONTROL_*; r: STATUS_*
   localparam int unsigned REG_WIDTH /*verilator public*/ = 1;
   localparam int unsigned REG_HEIGHT /*verilator public*/ = 2;
   localparam int unsigned REG_VOL_DIM /*verilator public*/ = 3;     // [3]
@@ -38,6 +38,8 @@ package dmvr_rpu_pkg;
   localparam int unsigned REG_RAY_SLOTS /*verilator public*/ = 69;    // 1..RAY_SLOTS_MAX
   localparam int unsigned REG_RAY_GANG /*verilator public*/ = 70;     // 0 (none)..RAY_SLOTS
   localparam int unsigned REG_RAY_BURST /*verilator public*/ = 71;    // beats in a row, 0..255
+  // Space leaping (docs/interfaces.md §11): sub-cubes of 2^L voxels, L = 1..DIM_BITS; 0 off.
+  localparam int unsigned REG_SUBCUBE_LOG2 /*verilator public*/ = 72;
   // Read-only counters of the last (or running) frame, cleared by a start.
   localparam int unsigned REG_CYCLES /*verilator public*/ = 80;
   localparam int unsigned REG_SAMPLES /*verilator public*/ = 81;
@@ -49,10 +51,17 @@ package dmvr_rpu_pkg;
   // Rays whose samples have all been issued: the caster is on ray REG_ISSUED (py·width + px).
   localparam int unsigned REG_ISSUED /*verilator public*/ = 94;
   localparam int unsigned REG_IDLES /*verilator public*/ = 95;     // [STREAMS]: no beat offered
-  localparam int unsigned NUM_REGS /*verilator public*/ = 103;
+  localparam int unsigned REG_SKIPPED /*verilator public*/ = 103;  // samples leaped
+  localparam int unsigned REG_EMPTY_SUBCUBES /*verilator public*/ = 104;  // in the frame's map
+  localparam int unsigned REG_MAP_CYCLES /*verilator public*/ = 105;  // start -> caster start
+  localparam int unsigned NUM_REGS /*verilator public*/ = 106;
 
   // dmvr_rpu's RaySlots by default: the most rays in flight (a power of 2).
   localparam int unsigned RAY_SLOTS_MAX /*verilator public*/ = 32;
+  // Space leaping: a beat's count of samples leaped before it (so at most 2^LEAP_BITS - 1 in a
+  // row, cpp_model's kLeapBits) and the occupancy map's entries (2^MAP_ADDR_BITS sub-cubes).
+  localparam int unsigned LEAP_BITS /*verilator public*/ = 8;
+  localparam int unsigned MAP_ADDR_BITS /*verilator public*/ = 12;
 
   // REG_MODE bits.
   localparam int unsigned MODE_MIP /*verilator public*/ = 0;
@@ -60,11 +69,17 @@ package dmvr_rpu_pkg;
   localparam int unsigned MODE_INTERVALS /*verilator public*/ = 2;
   localparam int unsigned MODE_GMOD /*verilator public*/ = 3;
   localparam int unsigned MODE_REFL_MAP /*verilator public*/ = 4;
+  localparam int unsigned MODE_OCCUPANCY_ZERO /*verilator public*/ = 5;  // the '0' map
+
+  // REG_CONTROL write bits.
+  localparam int unsigned CONTROL_START /*verilator public*/ = 0;
+  localparam int unsigned CONTROL_CLEAR_RANGES /*verilator public*/ = 1;  // before a download
 
   // REG_CONTROL read bits.
   localparam int unsigned STATUS_BUSY /*verilator public*/ = 0;
   localparam int unsigned STATUS_WRITE_WHILE_BUSY /*verilator public*/ = 1;  // sticky
   localparam int unsigned STATUS_BAD_START /*verilator public*/ = 2;
+  localparam int unsigned STATUS_RANGES_BUSY /*verilator public*/ = 3;  // clearing the ranges
 
   // REG_TABLE_WRITE table numbers.
   localparam int unsigned TABLE_TF /*verilator public*/ = 0;
@@ -72,6 +87,7 @@ package dmvr_rpu_pkg;
   localparam int unsigned TABLE_SEED /*verilator public*/ = 2;
   localparam int unsigned TABLE_REFL_DIFFUSE /*verilator public*/ = 3;
   localparam int unsigned TABLE_REFL_SPECULAR /*verilator public*/ = 4;
+  localparam int unsigned TABLE_RANGES /*verilator public*/ = 5;  // a sub-cube's {hi, lo}
 
   // The streams whose stall cycles (valid and not ready) REG_STALLS counts, and idle cycles
   // (not valid, while busy) REG_IDLES, in order.

@@ -1,15 +1,16 @@
 // dmvr_composite: front-to-back compositing with early ray termination, and the MIP pixel.
 //   Latency   : 3 cycles from a ray's ending sample in -> its pixel out; one sample per cycle
 //   Interfaces: in_* shaded samples (valid/ready), pixel_* one pixel per ray (valid/ready),
-//               stop_o/stop_ray_o ERT pulse (no ready), discarded_o and samples_o counters,
-//               ert_i and mip_i frame registers
+//               stop_o/stop_ray_o ERT pulse (no ready), discarded_o, samples_o and
+//               skipped_o counters, ert_i and mip_i frame registers
 //   Model     : cpp_model/include/dmvr/fixed/composite.h  dmvr::composite(),
 //               dmvr::composite_pixel(), dmvr::mip_pixel()  (bit-exact, used as
 //               cpp_model/src/fixed/pipeline.cpp)
 //   Test      : tests/unit/raycast/test_dmvr_composite.cpp
 // Purpose: docs/interfaces.md §8.7 and the `shaded`, `pixel` and `stop` streams of §8.8.
 //   in_data_i, LSB first: colour[3 x (C+1)] (r, g, b; each u(C+1).C <= 2^C), alpha[A+1]
-//   (u(A+1).A <= 2^A), then ctl[3 + RayBits] (§8.8: first, last, empty, ray; an empty beat
+//   (u(A+1).A <= 2^A), then ctl[3 + RayBits + LeapBits] (§8.8: first, last, empty, ray,
+//   leaped: the ray's samples leaped before this one, docs/interfaces.md §11; an empty beat
 //   is a whole ray without samples, its other fields are ignored). ert_i is ERT u(Q+1).Q and
 //   mip_i the MIP mode, both held constant during a frame.
 //   Ray slots (ray queueing, §8.10): rays may interleave beat by beat; a ray's slot is the low
@@ -30,7 +31,10 @@
 //   up to and including its `last` beat are taken and dropped; discarded_o counts them
 //   (wrapping, reset to 0). A ray whose last sample reaches ERT ends normally, without stop.
 //   stop_ray_o is the terminating sample's ray. samples_o counts the composited samples
-//   (non-empty beats not dropped; in MIP mode 0: dmvr_mip counts there), wrapping.
+//   (non-empty beats not dropped; in MIP mode 0: dmvr_mip counts there), skipped_o the samples
+//   leaped before them (their `leaped`: a dropped beat's leaps came after its ray ended; added
+//   a cycle after the beat is taken, so that the adder's operands come from flops), both
+//   wrapping.
 // Structure: stage 0 (at the input) closes the Acc recurrence in one cycle, a multiplier
 // (Q+1) x (A+1) in the loop; stage 1 forms the colour terms wgt * c_i and accumulates Col; stage
 // 2 scales the final Col to 8 bits into the output skid buffer. In MIP mode stage 1 forms
@@ -42,10 +46,11 @@ module dmvr_composite #(
   parameter  int unsigned CountBits = 32,  // discarded_o, samples_o
   parameter  int unsigned RayBits   = 8,
   parameter  int unsigned RaySlots  = 1,   // rays interleaved: a power of 2, <= 2^RayBits
+  parameter  int unsigned LeapBits  = 8,   // ctl's leaped count (dmvr_rpu_pkg::LEAP_BITS)
   localparam int unsigned C         = dmvr_fixed_pkg::COLOR_BITS,
   localparam int unsigned A         = dmvr_fixed_pkg::ALPHA_BITS,
   localparam int unsigned Q         = dmvr_fixed_pkg::ACCUM_BITS,
-  localparam int unsigned CtlWidth  = 3 + RayBits,
+  localparam int unsigned CtlWidth  = 3 + RayBits + LeapBits,
   localparam int unsigned InWidth   = 3 * (C + 1) + (A + 1) + CtlWidth,
   localparam int unsigned PixWidth  = 3 * 8 + 1 + RayBits
 ) (
@@ -66,14 +71,15 @@ module dmvr_composite #(
   output logic                 stop_o,
   output logic [RayBits-1:0]   stop_ray_o,
   output logic [CountBits-1:0] discarded_o,
-  output logic [CountBits-1:0] samples_o
+  output logic [CountBits-1:0] samples_o,
+  output logic [CountBits-1:0] skipped_o
 );
 
   if (CountBits < 1 || CountBits > 64) begin : g_bad_count_bits
     $error("dmvr_composite: CountBits must be 1..64");
   end
-  if (RayBits < 1) begin : g_bad_ray_bits
-    $error("dmvr_composite: RayBits must be at least 1");
+  if (RayBits < 1 || LeapBits < 1 || LeapBits > CountBits) begin : g_bad_ray_bits
+    $error("dmvr_composite: RayBits must be at least 1, LeapBits 1..CountBits");
   end
   if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || $clog2(RaySlots) > RayBits)
   begin : g_bad_ray_slots
@@ -89,6 +95,7 @@ module dmvr_composite #(
   localparam int unsigned LastBit  = CtlLsb + 1;
   localparam int unsigned EmptyBit = CtlLsb + 2;
   localparam int unsigned RayLsb   = CtlLsb + 3;
+  localparam int unsigned LeapLsb  = RayLsb + RayBits;
   // Products and their rounding constants (asr_rnd: add 2^(sh-1), shift right by sh).
   localparam int unsigned WgtProdW = (Q + 1) + (A + 1);  // (2^Q - Acc) * a
   localparam int unsigned ColProdW = (Q + 1) + (C + 1);  // wgt * c_i
@@ -114,11 +121,13 @@ module dmvr_composite #(
   logic [RayBits-1:0]  in_ray;
   logic           stop_q;
   logic [RayBits-1:0] stop_ray_q;
-  logic [CountBits-1:0] discarded_q, samples_q;
+  logic [CountBits-1:0] discarded_q, samples_q, skipped_q;
+  logic [LeapBits-1:0]  leaped_q;           // the last beat's count, for skipped_q
   logic           adv;                      // the pipeline moves at this edge
   logic           in_fire;
   logic [A:0]     in_alpha;
   logic           in_last, in_empty;
+  logic [LeapBits-1:0] in_leaped;
   logic [Q:0]     trans;                    // 2^Q - Acc, the remaining transparency
   logic [Q:0]     wgt;
   logic [Q+1:0]   acc_sum;
@@ -137,6 +146,7 @@ module dmvr_composite #(
   assign in_last  = in_data_i[LastBit];
   assign in_empty = in_data_i[EmptyBit];
   assign in_ray   = in_data_i[RayLsb +: RayBits];
+  assign in_leaped = in_data_i[LeapLsb +: LeapBits];
   assign in_slot  = RaySlots > 1 ? in_ray[SlotBits-1:0] : '0;
   assign acc      = acc_q[in_slot];
   assign drop     = drop_q[in_slot];
@@ -192,6 +202,8 @@ module dmvr_composite #(
       stop_q      <= 1'b0;
       discarded_q <= '0;
       samples_q   <= '0;
+      skipped_q   <= '0;
+      leaped_q    <= '0;
       s1_valid_q  <= 1'b0;
     end else begin
       stop_q <= in_fire & ~drop & reach & ~in_last;
@@ -201,6 +213,8 @@ module dmvr_composite #(
       if (in_fire && !drop && !in_empty && !mip_i) begin
         samples_q <= samples_q + CountBits'(1);
       end
+      leaped_q  <= (in_fire && !drop && !in_empty && !mip_i) ? in_leaped : '0;
+      skipped_q <= skipped_q + CountBits'(leaped_q);
       if (adv) begin
         s1_valid_q <= s1_valid_d;
       end
@@ -305,6 +319,7 @@ module dmvr_composite #(
   assign stop_ray_o  = stop_ray_q;
   assign discarded_o = discarded_q;
   assign samples_o   = samples_q;
+  assign skipped_o   = skipped_q;
 
 `ifndef SYNTHESIS
   InHold: assert property (@(posedge clk_i) disable iff (rst_i)

@@ -5,7 +5,8 @@
 //               flight, their beats interleaved
 //   Interfaces: frame registers (plain inputs, constant during a frame), seed_* host table
 //               write (to dmvr_rsqrt), start_i/busy_o, smp_* sample stream (valid/ready),
-//               stop_* and skip_* pulses from later units (no ready), rays_o
+//               stop_* pulses from compositing (no ready), map_* the occupancy map
+//               (space leaping), rays_o
 //   Model     : cpp_model/include/dmvr/fixed/ray_caster.h  dmvr::cast_ray(),
 //               dmvr::sample_position()   (bit-exact)
 //   Test      : tests/unit/raycast/test_dmvr_ray_caster.cpp
@@ -28,22 +29,23 @@
 //   start_i: a one-cycle pulse starts a frame (ignored while busy_o). busy_o: high from the
 //   start until the frame's last beat has left (smp_valid_o && smp_ready_i).
 //   smp_data_o, LSB first: pos x, y, z [PX each, unsigned, 0 <= p_i <= (n_i - 1)·2^F], then
-//   ctl [3 + RayBits]: first, last, empty, ray (§8.10: the ray's slot in the low
+//   ctl [3 + RayBits + LeapBits]: first, last, empty, ray (§8.10: the ray's slot in the low
 //   log2(RaySlots) bits, above them the pixel index py·width + px mod 2^(RayBits -
-//   log2(RaySlots))). A slot's beats come in ray order and its rays in raster order; the
-//   slots' beats interleave.
+//   log2(RaySlots))), leaped (the ray's samples leaped since its previous beat). A ray's first
+//   beat has first = 1 (in table mode it may follow leaped samples). A slot's beats come in
+//   ray order and its rays in raster order; the slots' beats interleave.
 //   A ray that misses the box is one beat with first = last = empty = 1 (pos don't care).
 //   stop_i, stop_ray_i: if ray stop_ray_i is in a slot and its last beat has not
 //   been issued (a beat in the output register counts as issued), its next issued beat (the
 //   one after the beat presented now, if any) carries last = 1, at the next lattice position;
 //   then the caster moves on. Otherwise ignored.
-//   skip_valid_i, skip_ray_i, skip_count_i [CountBits = P]: if ray skip_ray_i is in a slot,
-//   its last beat has not been issued and no stop is pending for it, its next issued
-//   beat moves from lattice index k to min(k + count, k_last) (p += m·step, exact, computed by
-//   a P-cycle shift-and-add during which the ray issues nothing; skips arriving meanwhile
-//   add up). Clamping at k_last keeps every ray ending in exactly one `last` beat: a skip past
-//   the end yields the ray's last lattice sample with last = 1. Ignored for other rays and for
-//   empty rays.
+//   Space leaping (docs/interfaces.md §11): subcube_log2_i [LW] is L (0: no leaping; sub-cubes
+//   of 2^L voxels, L <= DIM_BITS), intervals_i the classification mode (1: intervals), both
+//   registered like vol_dim_i. map_addr_o [MapAddrBits], map_empty_i: the occupancy map's read
+//   port, map_empty_i the bit (1 = empty) of the entry map_addr_o gave the cycle before
+//   (dmvr_occupancy_map). A ray leaps over the samples of §11's rule, at most 2^LeapBits - 1
+//   in a row, never its last; each beat carries the count of the ray's samples leaped since
+//   its previous beat.
 //   rays_o [32]: rays whose first (or empty) beat has been issued this frame; 0 at start_i.
 // Widths (documented bounds): |d_i| <= 2^(U+2) so q = d·d < 2^(2·DW) (QBits = 2·DW); u_i is
 //   kept as sign and R+2 magnitude bits, the step as sign and F+7 bits (|u| < 2^(R+2) and
@@ -60,16 +62,23 @@
 //   into a 2-entry FIFO. Throughput: one ray per 13 + 3·NEWTON_STEPS + P cycles of the front
 //   end (51 by default, 38 in narrow; the back end needs P + 1), latency about twice that,
 //   overlapped with the sampling of the rays ahead of it. The sampler holds RaySlots rays,
-//   each slot with its position, count and skip shift-and-add. A ray from the FIFO goes into the
-//   lowest free slot in use (a slot issuing its ray's last beat counts as free, so rays follow
-//   each other without a gap); every clock the output register (the unit's output flop) takes
-//   one beat from the first slot after the last one served that can issue (round robin), or
-//   from the last one served again while its burst lasts.
+//   each slot with its position, count, leap state and leaped count. A ray from the FIFO goes
+//   into the lowest free slot in use (a slot issuing its ray's last beat counts as free, so rays
+//   follow each other without a gap); every clock the output register (the unit's output flop)
+//   takes one beat from the first slot after the last one served that can issue (round robin),
+//   or from the last one served again while its burst lasts. With leaping, a slot whose
+//   position entered another sub-cube asks the map (the lowest such slot, one per cycle, three
+//   cycles to the answer, issuing nothing meanwhile); a slot whose sample the rule leaps hands
+//   it to the leaper (the lowest such slot, one leap per cycle), which moves it by the largest
+//   power of two samples that stays in the sub-cube (a conservative count: landing inside,
+//   it leaps on), so crossing a sub-cube takes about popcount(its samples) + 1 leaps.
 `default_nettype none
 
 module dmvr_ray_caster #(
   parameter  int unsigned RayBits   = 8,
   parameter  int unsigned RaySlots  = 1,   // rays in flight at most: a power of 2
+  parameter  int unsigned LeapBits  = 8,   // a beat's leaped count (dmvr_rpu_pkg::LEAP_BITS)
+  parameter  int unsigned MapAddrBits = 12,  // the occupancy map's entries (dmvr_skip_pkg)
   localparam int unsigned F         = dmvr_fixed_pkg::POS_FRAC,
   localparam int unsigned P         = dmvr_fixed_pkg::POS_INT + F,
   localparam int unsigned PX        = dmvr_fixed_pkg::DIM_BITS + F,
@@ -79,8 +88,9 @@ module dmvr_ray_caster #(
   localparam int unsigned S         = dmvr_fixed_pkg::RSQRT_SEED_BITS,
   localparam int unsigned SSW       = F + 5,
   localparam int unsigned SeedAddrBits = $clog2(3 << (S - 2)),
-  localparam int unsigned CountBits = P,
-  localparam int unsigned CtlWidth  = 3 + RayBits,
+  localparam int unsigned LW        = dmvr_skip_pkg::LW,
+  localparam int unsigned SNB       = dmvr_skip_pkg::NB,  // its functions' widths
+  localparam int unsigned CtlWidth  = 3 + RayBits + LeapBits,
   localparam int unsigned SmpWidth  = 3 * PX + CtlWidth,
   localparam int unsigned SlotBits  = $clog2(RaySlots),  // the low bits of `ray`
   localparam int unsigned UseBits   = $clog2(RaySlots + 1)
@@ -115,9 +125,10 @@ module dmvr_ray_caster #(
 
   input  logic                    stop_i,
   input  logic [RayBits-1:0]      stop_ray_i,
-  input  logic                    skip_valid_i,
-  input  logic [RayBits-1:0]      skip_ray_i,
-  input  logic [CountBits-1:0]    skip_count_i,
+  input  logic [LW-1:0]           subcube_log2_i,
+  input  logic                    intervals_i,
+  output logic [MapAddrBits-1:0]  map_addr_o,
+  input  logic                    map_empty_i,
 
   output logic [31:0]             rays_o
 );
@@ -125,6 +136,10 @@ module dmvr_ray_caster #(
   if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || RayBits <= SlotBits) begin
   : g_bad_ray_bits
     $error("dmvr_ray_caster: RaySlots must be a power of 2 and RayBits > log2(RaySlots)");
+  end
+  if (LeapBits < 1 || LeapBits > P || MapAddrBits < 1 || MapAddrBits > 3 * SNB) begin
+  : g_bad_leap_bits
+    $error("dmvr_ray_caster: needs 1 <= LeapBits <= P and 1 <= MapAddrBits <= 3·NB");
   end
 
   localparam int unsigned QB   = 2 * DW;      // q = d·d
@@ -501,9 +516,12 @@ module dmvr_ray_caster #(
   assign unused_level = ^fifo_level;
 
   // ------------------------------------------------------------------------------------------
-  // Sampler: RaySlots ray slots sharing one stepping datapath and one skip multiplier
+  // Sampler: RaySlots ray slots sharing one stepping datapath, one map check and one leaper
   // ------------------------------------------------------------------------------------------
   localparam int unsigned SlotW = RaySlots > 1 ? SlotBits : 1;
+  // The longest run of leaped samples (a replication: Yosys 0.23 made a parameter's '1 one bit).
+  localparam logic [LeapBits-1:0] LeapMax = {LeapBits{1'b1}};
+  localparam int unsigned ShW = $clog2(PX + (1 << LW));   // F + L
 
   // Per slot: the ray in it (registers written only through the shared datapaths below).
   logic [RaySlots-1:0] run_q, first_q, empty_q, stop_pend_q;
@@ -511,7 +529,11 @@ module dmvr_ray_caster #(
   logic [3*PX-1:0]    p_q [RaySlots];
   logic [3*PX-1:0]    step_q [RaySlots];
   logic [P-1:0]       rem_q [RaySlots];
-  logic [P:0]         skip_pend_q [RaySlots];  // skips waiting for the multiplier (saturated)
+  // Space leaping, per slot: the map bit of p's sub-cube is known (known_q) and says empty
+  // (void_q), a check of it is in flight (chk_q), p entered its sub-cube from another one or is
+  // the ray's first position (entered_q), and the samples leaped since the last beat issued.
+  logic [RaySlots-1:0] known_q, void_q, chk_q, entered_q;
+  logic [LeapBits-1:0] leaped_q [RaySlots];
 
   logic               ovalid_q, flast_loaded_q;
   logic [SmpWidth-1:0] odata_q;
@@ -519,7 +541,7 @@ module dmvr_ray_caster #(
   logic               busy_q;
   logic               out_free, load_ray, any_grant, any_free, issue, issue_last;
   logic [SlotW-1:0]   rr_q, grant_idx, load_idx;
-  logic [RaySlots-1:0] can_issue, usable, free, skip_waits, in_gang;
+  logic [RaySlots-1:0] can_issue, usable, free, in_gang, holds, wants_check, wants_leap;
 
   // Gangs: each slot's ray's gang modulo 2·RaySlots (more than the gangs that can be in slots
   // at once), the gang issuing, and the gang loading with its rays loaded so far.
@@ -532,38 +554,54 @@ module dmvr_ray_caster #(
   logic [7:0]         turn_q;
   logic               stay;
 
-  // The skip multiplier: p += m·step by a P-cycle shift-and-add for one slot at a time.
-  logic               mul_q, mul_pick;
-  logic [SlotW-1:0]   mul_slot_q, pick_idx;
-  logic [3*PX-1:0]    macc_q, mstep_q, mul_sum;
-  logic [P-1:0]       mshift_q, pick_m;
-  logic [CntW-1:0]    mcnt_q;
+  // The frame's sub-cube grid (registered, like VOL_DIM): leaping on, the position bits that
+  // name a sub-cube (p and p' lie in different ones iff (p ^ p') & hi_mask_q != 0 on an axis),
+  // the shift to a sub-cube coordinate and the entry's field widths (dmvr_skip_pkg).
+  logic               leap_on_q, intervals_q;
+  logic [PX-1:0]      hi_mask_q;
+  logic [ShW-1:0]     cshift_q;
+  logic [LW-1:0]      bx_q, by_q;
+  always_ff @(posedge clk_i) begin
+    leap_on_q   <= subcube_log2_i != '0;
+    intervals_q <= intervals_i;
+    cshift_q    <= ShW'(F) + ShW'(subcube_log2_i);
+    hi_mask_q   <= {PX{1'b1}} << (ShW'(F) + ShW'(subcube_log2_i));
+    bx_q        <= dmvr_skip_pkg::field_bits((SNB + 1)'(vol_dim_i[0 +: NB]), subcube_log2_i);
+    by_q        <= dmvr_skip_pkg::field_bits((SNB + 1)'(vol_dim_i[NB +: NB]), subcube_log2_i);
+  end
+  // Whether two positions lie in different sub-cubes.
+  function automatic logic crosses(input logic [3*PX-1:0] a, input logic [3*PX-1:0] b,
+                                   input logic [PX-1:0] mask);
+    crosses = 1'b0;
+    for (int x = 0; x < 3; x++) begin
+      if (((a[x*PX +: PX] ^ b[x*PX +: PX]) & mask) != '0) crosses = 1'b1;
+    end
+  endfunction
 
   assign out_free = !ovalid_q || smp_ready_i;
 
-  // A pulse names its slot in the low bits of its ray; it hits if that slot's ray has the rest.
-  logic [SlotW-1:0] stop_slot, skip_slot;
-  logic             stop_hit, skip_hit;
-  logic [P:0]       skip_sum;
+  // A stop names its slot in the low bits of its ray; it hits if that slot's ray has the rest.
+  logic [SlotW-1:0] stop_slot;
+  logic             stop_hit;
   assign stop_slot = RaySlots > 1 ? stop_ray_i[SlotW-1:0] : '0;
-  assign skip_slot = RaySlots > 1 ? skip_ray_i[SlotW-1:0] : '0;
   assign stop_hit  = stop_i && run_q[stop_slot] &&
                      pix_q[stop_slot] == stop_ray_i[RayBits-1 -: PixBits];
-  // A skip counts when the ray has samples left, is not empty and no stop is pending for it.
-  assign skip_hit  = skip_valid_i && run_q[skip_slot] && !empty_q[skip_slot] &&
-                     !stop_pend_q[skip_slot] && skip_count_i != '0 &&
-                     rem_q[skip_slot] != '0 &&
-                     pix_q[skip_slot] == skip_ray_i[RayBits-1 -: PixBits];
-  // Saturated at 2^P - 1 (>= every rem): the clamp to rem makes that exact.
-  assign skip_sum  = ((skip_pend_q[skip_slot] + (P+1)'(skip_count_i)) > (P+1)'({P{1'b1}})) ?
-                     (P+1)'({P{1'b1}}) : skip_pend_q[skip_slot] + (P+1)'(skip_count_i);
 
   for (genvar s = 0; s < RaySlots; s++) begin : g_slot
-    // A slot issues nothing while a skip of its ray waits or multiplies (or arrives now).
-    assign skip_waits[s] = skip_pend_q[s] != '0 || (mul_q && mul_slot_q == SlotW'(s)) ||
-                           (skip_hit && skip_slot == SlotW'(s));
+    // A slot with samples left to decide on (not its last, no stop pending) holds its beat
+    // until its sub-cube's map bit is known, and leaps instead while the rule of
+    // docs/interfaces.md §11 leaps its sample: the sub-cube is empty and, in interval mode,
+    // the sample neither the ray's first nor the one entering the sub-cube.
+    assign holds[s]       = leap_on_q && run_q[s] && !empty_q[s] && !stop_pend_q[s] &&
+                            rem_q[s] != '0;
+    assign wants_check[s] = holds[s] && !known_q[s] && !chk_q[s];
+    assign wants_leap[s]  = holds[s] && known_q[s] && void_q[s] && leaped_q[s] != LeapMax &&
+                            !(intervals_q && (first_q[s] || entered_q[s]));
     assign in_gang[s]    = gang_q[s] == issue_gang_q;
-    assign can_issue[s]  = run_q[s] && !skip_waits[s] && (ray_gang_i == '0 || in_gang[s]);
+    // (A check in flight holds the slot even after a stop: its answer belongs to this ray.)
+    assign can_issue[s]  = run_q[s] && !chk_q[s] &&
+                           !(holds[s] && (!known_q[s] || wants_leap[s])) &&
+                           (ray_gang_i == '0 || in_gang[s]);
     // Slots at or above RAY_SLOTS stay empty (slot 0 is always used).
     assign usable[s] = (s == 0) || (UseBits'(s) < ray_slots_i);
     assign free[s]   = usable[s] && (!run_q[s] || (issue_last && grant_idx == SlotW'(s)));
@@ -571,14 +609,19 @@ module dmvr_ray_caster #(
 
   // Round robin: the slot last granted while its burst lasts, else the first slot after it that
   // can issue; rays from the FIFO go into the lowest free slot (one ending its ray now counts
-  // as free); the multiplier takes the lowest slot with a skip waiting.
+  // as free); the map check and the leaper each take the lowest slot that wants them.
+  logic [SlotW-1:0] chk_idx, leap_idx;
+  logic             any_check, any_leap;
   assign stay = ray_burst_i > 8'd1 && turn_q < ray_burst_i && can_issue[rr_q];
   if (RaySlots == 1) begin : g_one_slot
     assign grant_idx = '0;
     assign any_grant = can_issue[0];
     assign load_idx  = '0;
     assign any_free  = free[0];
-    assign pick_idx  = '0;
+    assign chk_idx   = '0;
+    assign any_check = wants_check[0];
+    assign leap_idx  = '0;
+    assign any_leap  = wants_leap[0];
     logic unused_one_slot;
     assign unused_one_slot = ^{rr_q, stay};
   end else begin : g_slots
@@ -594,15 +637,25 @@ module dmvr_ray_caster #(
       if (stay) grant_idx = rr_q;
     end
     always_comb begin
-      load_idx = '0;
-      any_free = 1'b0;
-      pick_idx = '0;
+      load_idx  = '0;
+      any_free  = 1'b0;
+      chk_idx   = '0;
+      any_check = 1'b0;
+      leap_idx  = '0;
+      any_leap  = 1'b0;
       for (int i = RaySlots - 1; i >= 0; i--) begin
         if (free[i]) begin
           load_idx = SlotW'(i);
           any_free = 1'b1;
         end
-        if (skip_pend_q[i] != '0) pick_idx = SlotW'(i);
+        if (wants_check[i]) begin
+          chk_idx   = SlotW'(i);
+          any_check = 1'b1;
+        end
+        if (wants_leap[i]) begin
+          leap_idx = SlotW'(i);
+          any_leap = 1'b1;
+        end
       end
     end
   end
@@ -612,40 +665,104 @@ module dmvr_ray_caster #(
                                     (stop_hit && stop_slot == grant_idx));
   assign load_ray       = fifo_out_valid && any_free;
   assign fifo_out_ready = load_ray;
-  assign mul_pick       = !mul_q && skip_pend_q[pick_idx] != '0;
-  assign pick_m         = (skip_pend_q[pick_idx] < (P+1)'(rem_q[pick_idx])) ?
-                          P'(skip_pend_q[pick_idx]) : rem_q[pick_idx];
-  // The granted slot's next position and count; the picked slot's count after its skip.
+
+  // The granted slot's next position and count.
   logic [3*PX-1:0] stepped;
-  logic [P-1:0]    counted, skipped;
+  logic [P-1:0]    counted;
   for (genvar a = 0; a < 3; a++) begin : g_step
     assign stepped[a*PX +: PX] = p_q[grant_idx][a*PX +: PX] + step_q[grant_idx][a*PX +: PX];
   end
   assign counted = rem_q[grant_idx] - P'(1);
-  assign skipped = rem_q[pick_idx] - pick_m;
-  // The last product bit: p += m·step (the sum of this cycle's accumulator update).
-  for (genvar a = 0; a < 3; a++) begin : g_mul_sum
-    assign mul_sum[a*PX +: PX] = p_q[mul_slot_q][a*PX +: PX] + (macc_q[a*PX +: PX] << 1) +
-                                 (mshift_q[P-1] ? mstep_q[a*PX +: PX] : '0);
+
+  // The map check, in three cycles: the entry of the slot's sub-cube into map_addr_o, the map's
+  // registered read, then the bit into the slot. The slot's position stays put meanwhile (it
+  // neither issues nor leaps while its bit is unknown).
+  logic             chk1_q, chk2_q;
+  logic [SlotW-1:0] chk1_slot_q, chk2_slot_q;
+  logic [MapAddrBits-1:0] map_addr_q;
+  logic [3*SNB-1:0] chk_entry;
+  logic [3*PX-1:0]  chk_shifted;
+  for (genvar a = 0; a < 3; a++) begin : g_chk
+    assign chk_shifted[a*PX +: PX] = p_q[chk_idx][a*PX +: PX] >> cshift_q;
   end
+  assign chk_entry = dmvr_skip_pkg::entry(SNB'(chk_shifted[0 +: PX]),
+                                          SNB'(chk_shifted[PX +: PX]),
+                                          SNB'(chk_shifted[2*PX +: PX]), bx_q, by_q);
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      chk1_q <= 1'b0;
+      chk2_q <= 1'b0;
+    end else begin
+      chk1_q <= any_check;
+      chk2_q <= chk1_q;
+    end
+  end
+  always_ff @(posedge clk_i) begin
+    chk1_slot_q <= chk_idx;
+    chk2_slot_q <= chk1_slot_q;
+    map_addr_q  <= MapAddrBits'(chk_entry);
+  end
+  assign map_addr_o = map_addr_q;
+  logic unused_chk;
+  assign unused_chk = ^{chk_entry, chk_shifted};  // the bits above the map's and coordinates'
+
+  // The leaper: the leaping slot moves by m = 2^j samples, j the largest with m <= rem, m <=
+  // LeapMax - leaped and p + m·step in p's sub-cube (so are the m samples leaped, the sub-cube
+  // being convex); j = 0 always qualifies (sample k itself lies in it). m <= rem keeps every
+  // landing inside the volume, so the sums modulo 2^PX are exact. A landing in the sub-cube is
+  // leaped on from; one past it needs the next sub-cube's bit.
+  logic [3*PX-1:0] lp, lstep, landing;
+  logic [3*PX-1:0] lands [LeapBits];
+  logic [LeapBits-1:0] lok;
+  logic [LeapBits-1:0] lm;
+  logic            lcross;
+  assign lp    = p_q[leap_idx];
+  assign lstep = step_q[leap_idx];
+  for (genvar j = 0; j < LeapBits; j++) begin : g_land
+    for (genvar a = 0; a < 3; a++) begin : g_axis
+      assign lands[j][a*PX +: PX] = lp[a*PX +: PX] + (lstep[a*PX +: PX] << j);
+    end
+    assign lok[j] = (P+1)'(1) << j <= (P+1)'(rem_q[leap_idx]) &&
+                    (LeapBits+1)'(1) << j <= (LeapBits+1)'(LeapMax - leaped_q[leap_idx]) &&
+                    (j == 0 || !crosses(lands[j], lp, hi_mask_q));
+  end
+  always_comb begin
+    landing = lands[0];
+    lm      = LeapBits'(1);
+    for (int j = 1; j < LeapBits; j++) begin
+      if (lok[j]) begin
+        landing = lands[j];
+        lm      = LeapBits'(1) << j;
+      end
+    end
+  end
+  assign lcross = crosses(landing, lp, hi_mask_q);
 
   // The slots' registers: a slot takes the FIFO's ray when loaded, the stepped position when
-  // granted, the multiplier's result when it ends, and the pulses for its ray. (No two of the
-  // loaded, granted and multiplying slots are the same, but a slot ending its ray now may be
-  // loaded: the load comes last.) The one-bit flags are whole vectors under one-hot masks:
-  // Yosys 0.23's netlists lost variable-index bit writes.
-  logic mul_done;
-  logic [RaySlots-1:0] ended, advanced, loaded, stopped;
-  assign mul_done    = mul_q && mcnt_q == CntW'(1);
-  assign ended       = {RaySlots{issue_last}} & (RaySlots'(1) << grant_idx);
+  // granted, the landing when leaping, the map bit when its check returns, and the stops for its
+  // ray. (No two of the loaded, granted, leaping and checked slots are the same, but a slot
+  // ending its ray now may be loaded: the load comes last.) The one-bit flags are whole vectors
+  // under one-hot masks: Yosys 0.23's netlists lost variable-index bit writes.
+  logic [RaySlots-1:0] ended, advanced, loaded, stopped, leapt, checked, asked, moved, crossed;
+  logic                step_cross;
+  assign step_cross = crosses(stepped, p_q[grant_idx], hi_mask_q);
+  assign ended    = {RaySlots{issue_last}} & (RaySlots'(1) << grant_idx);
   assign advanced = {RaySlots{issue && !issue_last}} & (RaySlots'(1) << grant_idx);
-  assign loaded      = {RaySlots{load_ray}} & (RaySlots'(1) << load_idx);
-  assign stopped     = {RaySlots{stop_hit}} & (RaySlots'(1) << stop_slot);
+  assign leapt    = {RaySlots{any_leap}} & (RaySlots'(1) << leap_idx);
+  assign loaded   = {RaySlots{load_ray}} & (RaySlots'(1) << load_idx);
+  assign stopped  = {RaySlots{stop_hit}} & (RaySlots'(1) << stop_slot);
+  assign asked    = {RaySlots{any_check}} & (RaySlots'(1) << chk_idx);
+  assign checked  = {RaySlots{chk2_q}} & (RaySlots'(1) << chk2_slot_q);
+  // Moved to the next sample or leaped, and whether that left the sub-cube.
+  assign moved    = advanced | leapt;
+  assign crossed  = (advanced & {RaySlots{step_cross}}) | (leapt & {RaySlots{lcross}});
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
       run_q <= '0;
+      chk_q <= '0;
     end else begin
       run_q <= (run_q & ~ended) | loaded;
+      chk_q <= (chk_q & ~checked) | asked;
     end
   end
 
@@ -653,50 +770,28 @@ module dmvr_ray_caster #(
     first_q     <= (first_q & ~advanced) | loaded;
     stop_pend_q <= (stop_pend_q | stopped) & ~loaded;
     empty_q     <= (empty_q & ~loaded) | ({RaySlots{fifo_out[EntW-2]}} & loaded);
+    // Without leaping every bit counts as known (and occupied).
+    known_q     <= (((known_q & ~crossed) | checked) & ~loaded) |
+                   ({RaySlots{!leap_on_q}} & loaded);
+    void_q      <= (void_q & ~checked & ~loaded) | ({RaySlots{map_empty_i}} & checked);
+    entered_q   <= (entered_q & ~moved) | crossed | loaded;
   end
 
   always_ff @(posedge clk_i) begin
     if (issue && !issue_last) begin
-      rem_q[grant_idx]   <= counted;
-      p_q[grant_idx]     <= stepped;
+      rem_q[grant_idx] <= counted;
+      p_q[grant_idx]   <= stepped;
     end
-    if (skip_hit) skip_pend_q[skip_slot] <= skip_sum;
-    if (mul_pick) begin
-      rem_q[pick_idx]       <= skipped;
-      skip_pend_q[pick_idx] <= (skip_hit && skip_slot == pick_idx) ? (P+1)'(skip_count_i) : '0;
+    if (issue) leaped_q[grant_idx] <= '0;  // carried by the beat
+    if (any_leap) begin
+      rem_q[leap_idx]    <= rem_q[leap_idx] - P'(lm);
+      p_q[leap_idx]      <= landing;
+      leaped_q[leap_idx] <= leaped_q[leap_idx] + lm;
     end
-    if (mul_done) p_q[mul_slot_q] <= mul_sum;
     if (load_ray) begin
       {pix_q[load_idx], rem_q[load_idx], step_q[load_idx], p_q[load_idx]} <= fifo_out[EntW-3:0];
-      skip_pend_q[load_idx] <= '0;
-      gang_q[load_idx]      <= load_gang_q;
-    end
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (rst_i) begin
-      mul_q <= 1'b0;
-    end else if (mul_pick && pick_m != '0) begin
-      mul_q <= 1'b1;
-    end else if (mul_done) begin
-      mul_q <= 1'b0;
-    end
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (mul_pick) begin
-      mul_slot_q <= pick_idx;
-      mshift_q   <= pick_m;
-      mstep_q    <= step_q[pick_idx];
-      macc_q     <= '0;
-      mcnt_q     <= CntW'(P);
-    end else if (mul_q) begin
-      for (int a = 0; a < 3; a++) begin
-        macc_q[a*PX +: PX] <= (macc_q[a*PX +: PX] << 1) +
-                              (mshift_q[P-1] ? mstep_q[a*PX +: PX] : '0);
-      end
-      mshift_q <= mshift_q << 1;
-      mcnt_q   <= mcnt_q - CntW'(1);
+      gang_q[load_idx]   <= load_gang_q;
+      leaped_q[load_idx] <= '0;
     end
   end
 
@@ -747,7 +842,8 @@ module dmvr_ray_caster #(
 
   always_ff @(posedge clk_i) begin
     if (issue) begin
-      odata_q <= {RayBits'({pix_q[grant_idx], SlotW'(grant_idx)} >> (SlotW - SlotBits)),
+      odata_q <= {leaped_q[grant_idx],
+                  RayBits'({pix_q[grant_idx], SlotW'(grant_idx)} >> (SlotW - SlotBits)),
                   empty_q[grant_idx], issue_last, first_q[grant_idx], p_q[grant_idx]};
     end
   end

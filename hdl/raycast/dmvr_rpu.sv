@@ -2,19 +2,29 @@
 // reorder buffer, interpolation, MIP reduction, classification, shading, compositing.
 //   Latency   : a frame: start -> width x height pixels out in raster order
 //   Interfaces: reg_* host register port (docs/interfaces.md §8.9), req_*/rsp_* the memory
-//               port (§8.8), pix_* frame out (valid/ready), busy_o
+//               port (§8.8), dl_* the downloaded voxels (valid/ready, for space leaping's
+//               ranges), pix_* frame out (valid/ready), busy_o
 //   Model     : cpp_model/src/fixed/pipeline.cpp  dmvr::render_ray_fixed() for every pixel
 //               (bit-exact, and the architectural counts)
 //   Test      : tests/system/test_rtl_render.cpp (dmvr render --model rtl against fixed)
 // Purpose: the composition of DESIGN §2.2 behind the hardware's own interfaces, so the harness
-//   drives only registers, table loads, the memory port and frame out.
+//   drives only registers, table loads, the voxel download, the memory port and frame out.
 //   Registers: reg_we_i writes reg_wdata_i to word reg_addr_i (dmvr_rpu_pkg: register r at words
 //   2r, 2r + 1); reg_rdata_o is the word at reg_addr_i, registered (one cycle after the
 //   address). A write of REG_CONTROL bit 0 starts a frame; a write of REG_TABLE_WRITE's low word
 //   writes REG_TABLE_DATA into entry [23:0] of table [27:24]. While busy, writes other than to
 //   REG_CONTROL are ignored and set the sticky STATUS_WRITE_WHILE_BUSY (cleared by a start); a
 //   start with WIDTH or HEIGHT 0, RAY_SLOTS outside 1..RaySlots or RAY_GANG above RAY_SLOTS
-//   is refused and sets STATUS_BAD_START (until the next start).
+//   is refused and sets STATUS_BAD_START (until the next start), as is one with SUBCUBE_LOG2
+//   != 0 and MIP, L above DIM_BITS, a grid of more than 2^MAP_ADDR_BITS packed entries, the
+//   ranges clearing or last cleared for another SUBCUBE_LOG2 or VOL_DIM.
+// Space leaping (docs/interfaces.md §11): dmvr_subcube_ranges gathers the sub-cubes' ranges
+//   from dl_* (x, y, z [DIM_BITS each], density [D], LSB first: every voxel once after a
+//   CONTROL_CLEAR_RANGES, with SUBCUBE_LOG2 and VOL_DIM those of the frames to come; accepted
+//   while no frame runs) or from TABLE_RANGES writes ({hi, lo} of entry index, the back door);
+//   dmvr_occupancy_map keeps the TF's opacity != 0 bits from its writes and builds the map at
+//   each leaping frame's start (REG_MAP_CYCLES), then the caster starts and leaps;
+//   compositing counts the samples leaped before the beats it keeps (REG_SKIPPED).
 //   pix_data_o, LSB first: index[26] (py * width + px), rgb[24] (r, g, b), terminated; the
 //   pixels in the order their rays end (raster order with one ray in flight).
 // Ray queueing (docs/interfaces.md §8.10): up to RAY_SLOTS rays in flight, their samples
@@ -30,6 +40,11 @@ module dmvr_rpu #(
   // ctl's `ray`: the slot in the low bits, the pixel index (26 bits) above (§8.10).
   localparam int unsigned SlotBits  = $clog2(RaySlots),
   localparam int unsigned RayBits   = 26 + SlotBits,
+  // ctl carries, above `ray`, the samples leaped before the beat; the units between the caster
+  // and compositing pass both as one field.
+  localparam int unsigned LeapBits  = dmvr_rpu_pkg::LEAP_BITS,
+  localparam int unsigned MapBits   = dmvr_rpu_pkg::MAP_ADDR_BITS,
+  localparam int unsigned PassBits  = RayBits + LeapBits,
   localparam int unsigned F   = dmvr_fixed_pkg::POS_FRAC,
   localparam int unsigned P   = dmvr_fixed_pkg::POS_INT + F,
   localparam int unsigned PX  = dmvr_fixed_pkg::DIM_BITS + F,
@@ -46,6 +61,7 @@ module dmvr_rpu #(
   localparam int unsigned NF  = dmvr_fixed_pkg::NORMAL_FRAC,
   localparam int unsigned SP  = dmvr_fixed_pkg::SPEC_INDEX_BITS,
   localparam int unsigned RAB = dmvr_rpu_pkg::REG_ADDR_BITS,
+  localparam int unsigned DlWidth  = 3 * NB + D,
   localparam int unsigned ReqWidth = TagBits + 3 * NB + 4,
   localparam int unsigned RspWidth = TagBits + 8 * 32,
   localparam int unsigned PixWidth = 26 + 24 + 1
@@ -66,13 +82,17 @@ module dmvr_rpu #(
   output logic                rsp_ready_o,
   input  logic [RspWidth-1:0] rsp_data_i,
 
+  input  logic                dl_valid_i,
+  output logic                dl_ready_o,
+  input  logic [DlWidth-1:0]  dl_data_i,
+
   output logic                pix_valid_o,
   input  logic                pix_ready_i,
   output logic [PixWidth-1:0] pix_data_o,
 
   output logic                busy_o
 );
-  localparam int unsigned CtlWidth  = 3 + RayBits;
+  localparam int unsigned CtlWidth  = 3 + PassBits;
   localparam int unsigned CountBits = 48;
   localparam int unsigned RgbaW     = 3 * (C + 1) + (A + 1);
   localparam int unsigned GradW     = 3 * (G + W);
@@ -96,7 +116,7 @@ module dmvr_rpu #(
     if (r >= dmvr_rpu_pkg::REG_DIR_00 && r < dmvr_rpu_pkg::REG_STEP_SCALE) stored_bits = DW;
     if (r >= dmvr_rpu_pkg::REG_STEP_SCALE && r < dmvr_rpu_pkg::REG_ERT) stored_bits = F + 5;
     if (r == dmvr_rpu_pkg::REG_ERT) stored_bits = Q + 1;
-    if (r == dmvr_rpu_pkg::REG_MODE) stored_bits = dmvr_rpu_pkg::MODE_REFL_MAP + 1;
+    if (r == dmvr_rpu_pkg::REG_MODE) stored_bits = dmvr_rpu_pkg::MODE_OCCUPANCY_ZERO + 1;
     if (r >= dmvr_rpu_pkg::REG_LIGHT && r < dmvr_rpu_pkg::REG_KA) stored_bits = NF + 2;
     if (r >= dmvr_rpu_pkg::REG_KA && r < dmvr_rpu_pkg::REG_GRAD_THRESH2) stored_bits = NF + 1;
     if (r == dmvr_rpu_pkg::REG_GRAD_THRESH2) stored_bits = 64;
@@ -114,6 +134,7 @@ module dmvr_rpu #(
     if (r == dmvr_rpu_pkg::REG_RAY_SLOTS) stored_bits = 32;  // checked whole at the start
     if (r == dmvr_rpu_pkg::REG_RAY_GANG) stored_bits = 32;   // likewise
     if (r == dmvr_rpu_pkg::REG_RAY_BURST) stored_bits = 8;
+    if (r == dmvr_rpu_pkg::REG_SUBCUBE_LOG2) stored_bits = 8;  // checked whole at the start
   endfunction
 
   logic [63:0] regs_q [dmvr_rpu_pkg::REG_CYCLES];  // zero above each register's bits
@@ -130,13 +151,19 @@ module dmvr_rpu #(
 
   assign reg_index = reg_addr_i[RAB-1:1];
   assign reg_number = 32'(reg_index);  // for comparisons with the package's int constants
-  // A start needs a picture and 1..RaySlots ray slots: else it is refused
-  // (dmvr_rpu_pkg::STATUS_BAD_START).
-  logic start_write;
-  assign start_write = reg_we_i && reg_number == dmvr_rpu_pkg::REG_CONTROL &&
-                       !reg_addr_i[0] && reg_wdata_i[0] && !busy_q;
+  // A start needs a picture, 1..RaySlots ray slots and, to leap, a map it can build: else it
+  // is refused (dmvr_rpu_pkg::STATUS_BAD_START).
+  logic start_write, clear_write, control_write, leap, leap_ok, ranges_fit, ranges_busy;
+  logic ranges_grid;  // the ranges were last cleared for this SUBCUBE_LOG2 and VOL_DIM
+  assign control_write = reg_we_i && reg_number == dmvr_rpu_pkg::REG_CONTROL &&
+                         !reg_addr_i[0] && !busy_q;
+  assign start_write = control_write && reg_wdata_i[dmvr_rpu_pkg::CONTROL_START];
+  assign clear_write = control_write && reg_wdata_i[dmvr_rpu_pkg::CONTROL_CLEAR_RANGES];
+  assign leap        = subcube_log2 != '0;
+  assign leap_ok     = !leap || (!mip && subcube_log2 <= 8'(NB) && ranges_fit && !ranges_busy &&
+                                  ranges_grid);
   assign start = start_write && width != '0 && height != '0 && ray_slots != '0 &&
-                 ray_slots <= 32'(RaySlots) && ray_gang <= ray_slots;
+                 ray_slots <= 32'(RaySlots) && ray_gang <= ray_slots && leap_ok;
   assign table_write = reg_we_i && !busy_q && !reg_addr_i[0] &&
                        reg_number == dmvr_rpu_pkg::REG_TABLE_WRITE;
   assign table_index = reg_wdata_i[23:0];
@@ -173,6 +200,7 @@ module dmvr_rpu #(
   logic [8*RgbaW-1:0] interval_rgba;
   logic [63:0] mode;
   logic mip;
+  logic [7:0] subcube_log2;
 
   assign width  = regs_q[dmvr_rpu_pkg::REG_WIDTH][12:0];
   assign height = regs_q[dmvr_rpu_pkg::REG_HEIGHT][12:0];
@@ -200,6 +228,7 @@ module dmvr_rpu #(
   end
   assign mode       = regs_q[dmvr_rpu_pkg::REG_MODE];
   assign mip        = mode[dmvr_rpu_pkg::MODE_MIP];
+  assign subcube_log2 = regs_q[dmvr_rpu_pkg::REG_SUBCUBE_LOG2][7:0];
   assign table_data = regs_q[dmvr_rpu_pkg::REG_TABLE_DATA];
 
   // ---- the pipeline ----
@@ -225,16 +254,104 @@ module dmvr_rpu #(
   logic                 caster_busy;  // the frame is busy until its last pixel instead
   /* verilator lint_on UNUSEDSIGNAL */
   logic [31:0]          rays;
-  logic [CountBits-1:0] composited, mip_samples, discarded;
+  logic [CountBits-1:0] composited, mip_samples, discarded, skipped;
   // Addressing's own wait counters duplicate the STALLS of its streams.
   /* verilator lint_off UNUSEDSIGNAL */
   logic [TagBits:0]     addr_outstanding;
   logic [31:0]          addr_wait_slot, addr_wait_req;
   /* verilator lint_on UNUSEDSIGNAL */
 
+  // ---- space leaping: the sub-cubes' ranges, the frame's occupancy map ----
+  localparam int unsigned LW = dmvr_skip_pkg::LW;
+  logic                 map_busy, map_wait_q, caster_start, map_empty, ranges_ready;
+  logic [MapBits-1:0]   map_addr, rng_addr;
+  logic [2*D-1:0]       rng_data;
+  logic [MapBits:0]     empty_subcubes;
+  logic [CountBits-1:0] map_cycles_q;
+  logic [LW-1:0]        leap_log2;  // 0 when not leaping (or outside 1..DIM_BITS: refused)
+  assign leap_log2 = subcube_log2 <= 8'(NB) ? LW'(subcube_log2) : '0;
+
+  dmvr_subcube_ranges #(
+    .MapAddrBits(MapBits)
+  ) u_subcube_ranges (
+    .clk_i         (clk_i),
+    .rst_i         (rst_i),
+    .subcube_log2_i(leap_log2),
+    .vol_dim_i     (vol_dim),
+    .fits_o        (ranges_fit),
+    .clear_i       (clear_write),
+    .busy_o        (ranges_busy),
+    .vox_valid_i   (dl_valid_i && !busy_q),
+    .vox_ready_o   (ranges_ready),
+    .vox_data_i    (dl_data_i),
+    .tab_we_i      (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_RANGES)),
+    .tab_addr_i    (table_index[MapBits-1:0]),
+    .tab_data_i    (table_data[2*D-1:0]),
+    .rd_addr_i     (rng_addr),
+    .rd_data_o     (rng_data)
+  );
+  assign dl_ready_o = ranges_ready && !busy_q;
+  // The grid the ranges were last cleared for: a frame leaps only on that grid.
+  logic                cleared_q;
+  logic [7:0]          cleared_log2_q;
+  logic [3*(NB+1)-1:0] cleared_dim_q;
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      cleared_q <= 1'b0;
+    end else if (clear_write) begin
+      cleared_q      <= 1'b1;
+      cleared_log2_q <= subcube_log2;
+      cleared_dim_q  <= vol_dim;
+    end
+  end
+  assign ranges_grid = cleared_q && cleared_log2_q == subcube_log2 && cleared_dim_q == vol_dim;
+
+  dmvr_occupancy_map #(
+    .MapAddrBits(MapBits)
+  ) u_occupancy_map (
+    .clk_i           (clk_i),
+    .rst_i           (rst_i),
+    .subcube_log2_i  (leap_log2),
+    .vol_dim_i       (vol_dim),
+    .class_mode_i    (mode[dmvr_rpu_pkg::MODE_INTERVALS]),
+    .interval_count_i(regs_q[dmvr_rpu_pkg::REG_INTERVAL_COUNT][3:0]),
+    .interval_lo_i   (interval_lo),
+    .interval_hi_i   (interval_hi),
+    .zero_i          (mode[dmvr_rpu_pkg::MODE_OCCUPANCY_ZERO]),
+    .tf_we_i         (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_TF)),
+    .tf_addr_i       (table_index[D-1:0]),
+    .tf_opaque_i     (table_data[3 * (C + 1) +: A + 1] != '0),
+    .build_i         (start && leap),
+    .busy_o          (map_busy),
+    .rng_addr_o      (rng_addr),
+    .rng_data_i      (rng_data),
+    .map_addr_i      (map_addr),
+    .map_empty_o     (map_empty),
+    .empty_o         (empty_subcubes)
+  );
+
+  // A leaping frame's caster starts when the map is built (busy from the cycle after start).
+  assign caster_start = (start && !leap) || (map_wait_q && !map_busy);
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      map_wait_q   <= 1'b0;
+      map_cycles_q <= '0;
+    end else begin
+      if (start) begin
+        map_wait_q   <= leap;
+        map_cycles_q <= '0;
+      end else if (map_wait_q) begin
+        map_wait_q   <= map_busy;
+        map_cycles_q <= map_cycles_q + CountBits'(1);
+      end
+    end
+  end
+
   dmvr_ray_caster #(
-    .RayBits (RayBits),
-    .RaySlots(RaySlots)
+    .RayBits    (RayBits),
+    .RaySlots   (RaySlots),
+    .LeapBits   (LeapBits),
+    .MapAddrBits(MapBits)
   ) u_ray_caster (
     .clk_i       (clk_i),
     .rst_i       (rst_i),
@@ -254,21 +371,22 @@ module dmvr_rpu #(
     .seed_we_i   (table_write && table_number == 4'(dmvr_rpu_pkg::TABLE_SEED)),
     .seed_addr_i (table_index[$clog2(3 << (S - 2))-1:0]),
     .seed_data_i (table_data[R:0]),
-    .start_i     (start),
+    .start_i     (caster_start),
     .busy_o      (caster_busy),
     .smp_valid_o (smp_valid),
     .smp_ready_i (smp_ready),
     .smp_data_o  (smp_data),
     .stop_i      (stop),
     .stop_ray_i  (stop_ray),
-    .skip_valid_i(1'b0),
-    .skip_ray_i  ('0),
-    .skip_count_i('0),
+    .subcube_log2_i(leap_log2),
+    .intervals_i (mode[dmvr_rpu_pkg::MODE_INTERVALS]),
+    .map_addr_o  (map_addr),
+    .map_empty_i (map_empty),
     .rays_o      (rays)
   );
 
   dmvr_sample_address #(
-    .RayBits(RayBits),
+    .RayBits(PassBits),
     .TagBits(TagBits),
     .RaySlots(RaySlots)
   ) u_sample_address (
@@ -306,7 +424,7 @@ module dmvr_rpu #(
 
   dmvr_mip #(
     .PassWidth(GradW),
-    .RayBits  (RayBits),
+    .RayBits  (PassBits),
     .RaySlots (RaySlots),
     .CountBits(CountBits)
   ) u_mip (
@@ -323,7 +441,7 @@ module dmvr_rpu #(
   );
 
   dmvr_classify #(
-    .RayBits (RayBits),
+    .RayBits (PassBits),
     .RaySlots(RaySlots)
   ) u_classify (
     .clk_i           (clk_i),
@@ -346,7 +464,7 @@ module dmvr_rpu #(
 
   // MIP classifies the largest density only: no shading, no modulation (§8.7).
   dmvr_shade #(
-    .RayBits(RayBits)
+    .RayBits(PassBits)
   ) u_shade (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
@@ -384,7 +502,8 @@ module dmvr_rpu #(
   dmvr_composite #(
     .CountBits(CountBits),
     .RayBits  (RayBits),
-    .RaySlots (RaySlots)
+    .RaySlots (RaySlots),
+    .LeapBits (LeapBits)
   ) u_composite (
     .clk_i        (clk_i),
     .rst_i        (rst_i),
@@ -399,7 +518,8 @@ module dmvr_rpu #(
     .stop_o       (stop),
     .stop_ray_o   (stop_ray),
     .discarded_o  (discarded),
-    .samples_o    (composited)
+    .samples_o    (composited),
+    .skipped_o    (skipped)
   );
 
   // ---- frame out: one pixel per ray, the rays' pixels in the order they end ----
@@ -409,6 +529,7 @@ module dmvr_rpu #(
   logic [25:0] issued_q;  // rays whose samples have all been issued
   // The units' counters run on; a frame's count is the difference from their value at start.
   logic [CountBits-1:0] composited_at_start_q, mip_samples_at_start_q, discarded_at_start_q;
+  logic [CountBits-1:0] skipped_at_start_q;
 
   assign pix_valid_o = cpx_valid;
   assign cpx_ready   = pix_ready_i;
@@ -437,6 +558,7 @@ module dmvr_rpu #(
         composited_at_start_q  <= composited;
         mip_samples_at_start_q <= mip_samples;
         discarded_at_start_q   <= discarded;
+        skipped_at_start_q     <= skipped;
       end else begin
         if (busy_q) cycles_q <= cycles_q + CountBits'(1);
         if (reg_we_i && busy_q && reg_number != dmvr_rpu_pkg::REG_CONTROL) begin
@@ -487,10 +609,11 @@ module dmvr_rpu #(
   localparam int unsigned Idles   = dmvr_rpu_pkg::REG_IDLES;
   localparam int unsigned Streams = dmvr_rpu_pkg::STREAMS;
   logic [63:0] read_value;
-  logic [CountBits-1:0] frame_composited, frame_mip_samples, frame_discarded;
+  logic [CountBits-1:0] frame_composited, frame_mip_samples, frame_discarded, frame_skipped;
   assign frame_composited  = composited - composited_at_start_q;
   assign frame_mip_samples = mip_samples - mip_samples_at_start_q;
   assign frame_discarded   = discarded - discarded_at_start_q;
+  assign frame_skipped     = skipped - skipped_at_start_q;
   always_comb begin
     read_value = '0;
     if (reg_number < dmvr_rpu_pkg::REG_CYCLES) read_value = regs_q[reg_index];
@@ -499,6 +622,7 @@ module dmvr_rpu #(
         read_value[dmvr_rpu_pkg::STATUS_BUSY]             = busy_q;
         read_value[dmvr_rpu_pkg::STATUS_WRITE_WHILE_BUSY] = write_while_busy_q;
         read_value[dmvr_rpu_pkg::STATUS_BAD_START]        = bad_start_q;
+        read_value[dmvr_rpu_pkg::STATUS_RANGES_BUSY]      = ranges_busy;
       end
       dmvr_rpu_pkg::REG_CYCLES:     read_value = 64'(cycles_q);
       dmvr_rpu_pkg::REG_SAMPLES:
@@ -508,6 +632,9 @@ module dmvr_rpu #(
       dmvr_rpu_pkg::REG_DISCARDED:  read_value = 64'(frame_discarded);
       dmvr_rpu_pkg::REG_PIXELS:     read_value = 64'(pixels_out_q);
       dmvr_rpu_pkg::REG_ISSUED:     read_value = 64'(issued_q);
+      dmvr_rpu_pkg::REG_SKIPPED:    read_value = 64'(frame_skipped);
+      dmvr_rpu_pkg::REG_EMPTY_SUBCUBES: read_value = 64'(empty_subcubes);  // the last map's
+      dmvr_rpu_pkg::REG_MAP_CYCLES: read_value = 64'(map_cycles_q);
       default: begin
         if (reg_number >= Stalls && reg_number < Stalls + Streams) begin
           read_value = 64'(stalls_q[reg_number - Stalls]);

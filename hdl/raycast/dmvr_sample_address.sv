@@ -95,7 +95,7 @@ module dmvr_sample_address #(
   if (RayBits < 1) begin : g_bad_ray_bits
     $error("dmvr_sample_address: RayBits must be >= 1");
   end
-  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || RaySlots > (1 << RayBits)) begin
+  if (RaySlots < 1 || (RaySlots & (RaySlots - 1)) != 0 || $clog2(RaySlots) > RayBits) begin
       : g_bad_ray_slots
     $error("dmvr_sample_address: RaySlots must be a power of 2, at most 2^RayBits");
   end

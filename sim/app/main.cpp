@@ -138,6 +138,10 @@ json stats_json(const dmvr::RenderStats& s, const std::string& model, const std:
     j["samples_per_clock"] = h.cycles ? static_cast<double>(s.samples) / h.cycles : 0.0;
     j["frames_per_second_at_100mhz"] = h.cycles ? 1e8 / static_cast<double>(h.cycles) : 0.0;
     j["discarded_samples"] = h.discarded_samples;
+    if (s.leap) {
+      j["map_build_cycles"] = h.map_build_cycles;
+      j["ranges_load_cycles"] = h.ranges_load_cycles;
+    }
     json stalls = json::object(), idles = json::object();
     for (const dmvr::StreamCycles& c : h.streams) {
       stalls[c.stream] = c.stall;

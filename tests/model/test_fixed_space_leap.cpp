@@ -264,13 +264,15 @@ uint64_t rule_count(const FrameRegisters& regs, const OccupancyMap& map, const d
   const int F = regs.formats.pos_frac;
   const int64_t last = ray.k_first + ray.count - 1;
   uint64_t n = 0;
+  int64_t run = 0;  // leaped in a row
   for (int64_t k = ray.k_first; k <= end && k < last; ++k) {
     const Vec3i c = map.subcube_of(dmvr::sample_position(ray, k), F);
-    if (!map.empty(c)) continue;
-    if (regs.intervals &&
-        (k == ray.k_first || map.subcube_of(dmvr::sample_position(ray, k - 1), F) != c))
-      continue;
-    ++n;
+    const bool leaped =
+        map.empty(c) && run < dmvr::kLeapRunMax &&
+        !(regs.intervals &&
+          (k == ray.k_first || map.subcube_of(dmvr::sample_position(ray, k - 1), F) != c));
+    run = leaped ? run + 1 : 0;
+    n += leaped;
   }
   return n;
 }
@@ -410,6 +412,41 @@ TEST_P(SpaceLeap, FixedImagesUnchangedAtTheExtremes) {
         if (L_map == L) EXPECT_GT(tally.skipped, 0u) << "L " << L << ": rays leap the empty space";
       }
     }
+  }
+}
+
+// An empty volume in one sub-cube: a ray along it leaps kLeapRunMax samples, composites one, and
+// so on to its last (interval mode composites its first too).
+TEST_P(SpaceLeap, FixedLeapRunsAreCapped) {
+  const Vec3i dims{200, 3, 3};
+  const std::vector<uint32_t> w(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]), 0);
+  const dmvr::VoxelMemory memory{dims, &w};
+  dmvr::Scene scene;
+  const double v = static_cast<double>(top());
+  scene.transfer_function = {{0, {0, 0, 0, 0}}, {v - 1, {0, 0, 0, 0}}, {v, {1, 1, 1, 1}}};
+  scene.step = 0.25;
+  const dmvr::Volume shape = dmvr::make_constant({200, 3, 3}, 8, 0);
+  FrameRegisters regs = dmvr::make_frame_registers(scene, shape, dmvr::VoxelMapping{top(), 0}, f);
+  regs.width = regs.height = 1;
+  regs.org_du = regs.org_dv = regs.dir_du = regs.dir_dv = Vec3i{};
+  const int64_t one = int64_t{1} << f.pos_frac;
+  regs.org_00 = {-one, one, one};
+  regs.dir_00 = {int64_t{1} << f.dir_frac, 0, 0};
+  for (bool intervals : {false, true}) {
+    regs.intervals = intervals;
+    regs.interval_count = 1;
+    regs.interval[0] = {top() << f.weight_bits, top() << f.weight_bits, {0, 0, 0, 1}};
+    const dmvr::SubcubeGrid grid = dmvr::subcube_grid(dims, whole_volume_log2(dims));
+    const OccupancyMap map =
+        dmvr::occupancy_map(dmvr::subcube_ranges(w, dims, grid, f), grid, regs);
+    ASSERT_EQ(map.empty_subcubes, 1);
+    const int64_t n = dmvr::cast_ray(regs, 0, 0).count;
+    ASSERT_GT(n, 3 * dmvr::kLeapRunMax);
+    const dmvr::PixelResult r = dmvr::render_ray_fixed(regs, memory, 0, 0, &map);
+    const int64_t free = intervals ? 2 : 1;  // composited whatever the runs
+    EXPECT_EQ(static_cast<int64_t>(r.samples), free + (n - free) / (dmvr::kLeapRunMax + 1))
+        << (intervals ? "intervals" : "table");
+    EXPECT_EQ(static_cast<int64_t>(r.samples + r.skipped), n);
   }
 }
 

@@ -1,7 +1,9 @@
 # System tests: the dmvr program on whole scenes and on bad input, run as a user runs it.
 file(GLOB DMVR_SYSTEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dmvr_system_tests ${DMVR_SYSTEM_TEST_SOURCES})
-target_link_libraries(dmvr_system_tests PRIVATE dmvr_model dmvr_rpu_sim GTest::gtest_main)
+# dmvr_rtl_rpu and dmvr_harness: test_rtl_registers.cpp drives the verilated dmvr_rpu directly.
+target_link_libraries(dmvr_system_tests PRIVATE dmvr_model dmvr_rpu_sim dmvr_rtl_rpu dmvr_harness
+  GTest::gtest_main)
 target_compile_definitions(dmvr_system_tests PRIVATE
   DMVR_BIN="$<TARGET_FILE:dmvr>"
   DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"

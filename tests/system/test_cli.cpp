@@ -143,29 +143,33 @@ TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
   }
 }
 
-// Space leaping in the fixed model: the same image, the map's figures in --stats, and samples +
-// skipped_samples the samples without leaping; the rtl model refuses it (not built yet) with
-// one error and no output.
+// Space leaping: the same image, the map's figures in --stats, and samples + skipped_samples
+// the samples without leaping, in the fixed model; the rtl model gives the fixed model's image
+// and counts, and the map's build cycles; a grid finer than the RTL's map holds is one error
+// naming the key, with no output.
 TEST_F(Cli, SpaceLeapingKeepsTheImageAndReportsTheMap) {
-  const std::string leap = write_scene("leap.json", R"({
-    "volume": {"synthetic": "sphere", "size": 24},
-    "camera": {"projection": "parallel", "width": 32, "height": 24},
-    "transfer_function": {"points": [[0, 0,0,0,0], [100, 0,0,0,0], [255, 1,1,1,1]]},
-    "hardware": {"space_leaping": true, "subcube_size": 4}
-  })");
-  const std::string same = write_scene("same.json", R"({
-    "volume": {"synthetic": "sphere", "size": 24},
-    "camera": {"projection": "parallel", "width": 32, "height": 24},
-    "transfer_function": {"points": [[0, 0,0,0,0], [100, 0,0,0,0], [255, 1,1,1,1]]}
-  })");
-  for (const auto& [scene, name] : {std::pair{leap, std::string("leap")}, {same, "same"}}) {
-    const CommandResult r = run("render " + scene + " --model fixed -o " + path(name + ".png") +
-                                " --stats " + path(name + "_stats.json"));
-    ASSERT_EQ(r.status, 0) << r.output;
-  }
+  const auto sphere = [&](const std::string& name, int size, const std::string& hardware) {
+    return write_scene(name, R"({
+      "volume": {"synthetic": "sphere", "size": )" + std::to_string(size) + R"(},
+      "camera": {"projection": "parallel", "width": 32, "height": 24},
+      "transfer_function": {"points": [[0, 0,0,0,0], [100, 0,0,0,0], [255, 1,1,1,1]]})" +
+                                 hardware + "}");
+  };
+  const std::string leap =
+      sphere("leap.json", 24, R"(, "hardware": {"space_leaping": true, "subcube_size": 4})");
+  const std::string same = sphere("same.json", 24, "");
+  const auto render = [&](const std::string& scene, const std::string& name,
+                          const std::string& model) {
+    const CommandResult r = run("render " + scene + " --model " + model + " -o " +
+                                path(name + ".png") + " --stats " + path(name + "_stats.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    return nlohmann::json::parse(std::ifstream(path(name + "_stats.json")));
+  };
+  const auto with = render(leap, "leap", "fixed");
+  const auto without = render(same, "same", "fixed");
+  const auto rtl = render(leap, "rtl", "rtl");
   EXPECT_EQ(dmvr::read_image(path("leap.png")).rgb, dmvr::read_image(path("same.png")).rgb);
-  const auto with = nlohmann::json::parse(std::ifstream(path("leap_stats.json")));
-  const auto without = nlohmann::json::parse(std::ifstream(path("same_stats.json")));
+  EXPECT_EQ(dmvr::read_image(path("rtl.png")).rgb, dmvr::read_image(path("same.png")).rgb);
   EXPECT_EQ(with["subcube_size"], 4);
   EXPECT_EQ(with["subcubes"], 6 * 6 * 6);
   EXPECT_GT(with["empty_subcubes"].get<long>(), 0);
@@ -174,11 +178,17 @@ TEST_F(Cli, SpaceLeapingKeepsTheImageAndReportsTheMap) {
   EXPECT_EQ(with["samples"].get<long>() + with["skipped_samples"].get<long>(),
             without["samples"].get<long>());
   EXPECT_FALSE(without.contains("skipped_samples"));
+  for (const char* key : {"samples", "skipped_samples", "subcubes", "empty_subcubes"})
+    EXPECT_EQ(rtl[key], with[key]) << key;
+  EXPECT_GT(rtl["map_build_cycles"].get<long>(), 0);
+  EXPECT_GT(rtl["ranges_load_cycles"].get<long>(), 24 * 24 * 24);
 
-  const CommandResult r = run("render " + leap + " --model rtl -o " + path("rtl.png"));
+  const std::string fine =
+      sphere("fine.json", 40, R"(, "hardware": {"space_leaping": true, "subcube_size": 2})");
+  const CommandResult r = run("render " + fine + " --model rtl -o " + path("fine.png"));
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("hardware.space_leaping"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(path("rtl.png")));
+  EXPECT_NE(r.output.find("hardware.subcube_size 2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("fine.png")));
 }
 
 TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {

@@ -1,12 +1,14 @@
 // The verilated dmvr_rpu (`rtl`) against the fixed model on every example scene, in every
 // configuration verilated into the build (DMVR_RTL_CONFIGS), with the ideal memory in order
 // and reordering and with 1, 3 (in gangs of 2, bursts of 3) and 32 rays in flight: every pixel
-// and the architectural counts (rays, samples, terminated rays) identical. Then the dmvr
+// and the architectural counts (rays, samples, terminated rays) identical; so with space leaping
+// (and the samples leaped). Then the dmvr
 // program's rtl options as a user runs them: --stats, compare, a one-pixel trace, and bad rtl
 // options.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dmvr/error.h"
+#include "dmvr/fixed/space_leap.h"
 #include "dmvr/fixed_renderer.h"
 #include "dmvr/formats_io.h"
 #include "dmvr/rpu/rtl_renderer.h"
@@ -118,6 +122,95 @@ TEST(RtlRender, EqualsFixedOnEveryExampleScene) {
         }
       }
     }
+  }
+}
+
+// Space leaping in RTL equals the fixed model's, on every example scene that composites, in
+// every configuration: the image, the counts, the samples leaped and the map's empty
+// sub-cubes. Sub-cubes of 16 with 16 rays in flight in gangs of 8 (the default issue); the
+// smallest size whose grid the map holds with one ray and a reordering memory; the map of zero
+// voxels at 16 with 32 rays interleaved beat by beat. The ranges are downloaded through the
+// RPU's port for volumes up to 300,000 voxels and written by the back door above.
+TEST(RtlRender, LeapingEqualsFixedOnEveryExampleScene) {
+  std::uint64_t skipped = 0;
+  for (const std::string& config : dmvr::rpu::rtl_configs()) {
+    const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(config));
+    for (const fs::path& scene_file : example_scenes()) {
+      Reference plain = reference(scene_file, formats);
+      if (plain.scene.mode == dmvr::RenderMode::mip) continue;
+      const dmvr::FixedVolume fv =
+          dmvr::prepare_fixed_volume(plain.volume, plain.scene.volume.gradient, formats);
+      int smallest = 2;
+      while (dmvr::subcube_grid(fv.dims, std::countr_zero(unsigned(smallest))).entry_bits() >
+             int(dmvr::rpu::MAP_ADDR_BITS))
+        smallest *= 2;
+      struct Run {
+        int size;
+        bool zero, reorder;
+        dmvr::rpu::RayIssue rays;
+      };
+      for (const Run run : {Run{16, false, false, {16, 8, 8}},
+                            Run{smallest, false, true, {1, 0, 1}},
+                            Run{16, true, false, {dmvr::rpu::RAY_SLOTS_MAX, 0, 1}}}) {
+        dmvr::Scene scene = plain.scene;
+        scene.hardware.space_leaping = true;
+        scene.hardware.subcube_size = run.size;
+        scene.hardware.occupancy_zero = run.zero;
+        SCOPED_TRACE(scene_file.stem().string() + " / " + config + " / sub-cubes of " +
+                     std::to_string(run.size) + (run.zero ? ", zero voxels" : "") + " / " +
+                     std::to_string(run.rays.slots) + " ray slots");
+        const dmvr::RenderResult fixed =
+            dmvr::FixedRenderer(scene, plain.volume, fv, formats).render();
+        dmvr::rpu::RtlOptions options;
+        options.config = config;
+        options.memory_reorder = run.reorder;
+        options.memory_latency = run.reorder ? 4 : 3;
+        options.memory_jitter = run.reorder ? 24 : 0;
+        options.rays = run.rays;
+        const dmvr::Vec3i& n = fv.dims;
+        options.back_door = n[0] * n[1] * n[2] > 300000;
+        const dmvr::RenderResult rtl =
+            dmvr::rpu::render_rtl(scene, plain.volume, formats, options);
+        ASSERT_TRUE(rtl.stats.hardware && rtl.stats.leap && fixed.stats.leap);
+        const dmvr::HardwareStats& hw = *rtl.stats.hardware;
+        std::printf("%-28s %-7s L %4d%s R %2u cycles %8llu (map %5llu, ranges %7llu)  samples "
+                    "%7llu  skipped %7llu (no leaping: %7llu samples)\n",
+                    scene_file.stem().c_str(), config.c_str(), run.size, run.zero ? " zero" : "",
+                    run.rays.slots, static_cast<unsigned long long>(hw.cycles),
+                    static_cast<unsigned long long>(hw.map_build_cycles),
+                    static_cast<unsigned long long>(hw.ranges_load_cycles),
+                    static_cast<unsigned long long>(rtl.stats.samples),
+                    static_cast<unsigned long long>(rtl.stats.skipped_samples),
+                    static_cast<unsigned long long>(plain.fixed.stats.samples));
+        EXPECT_EQ(rtl.image.rgb, fixed.image.rgb);
+        EXPECT_EQ(rtl.image.rgb, plain.fixed.image.rgb);
+        EXPECT_EQ(rtl.stats.rays, fixed.stats.rays);
+        EXPECT_EQ(rtl.stats.samples, fixed.stats.samples);
+        EXPECT_EQ(rtl.stats.terminated_rays, fixed.stats.terminated_rays);
+        EXPECT_EQ(rtl.stats.skipped_samples, fixed.stats.skipped_samples);
+        EXPECT_EQ(rtl.stats.leap->subcubes, fixed.stats.leap->subcubes);
+        EXPECT_EQ(rtl.stats.leap->empty_subcubes, fixed.stats.leap->empty_subcubes);
+        EXPECT_GT(hw.map_build_cycles, 0u);
+        EXPECT_EQ(hw.ranges_load_cycles > 0, !options.back_door);
+        skipped += rtl.stats.skipped_samples;
+      }
+    }
+  }
+  EXPECT_GT(skipped, 0u);
+}
+
+// A grid the RTL's map cannot hold is one error naming the key.
+TEST(RtlRender, LeapingRefusesAGridTheMapCannotHold) {
+  const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file("default"));
+  Reference r = reference(fs::path(DMVR_ASSETS) / "scenes" / "volume_neghip_persp.json", formats);
+  r.scene.hardware.space_leaping = true;
+  r.scene.hardware.subcube_size = 2;  // 32^3 sub-cubes: 15 bits
+  try {
+    dmvr::rpu::render_rtl(r.scene, r.volume, formats, {});
+    FAIL() << "no error";
+  } catch (const dmvr::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("hardware.subcube_size 2"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -498,6 +591,39 @@ TEST_F(RayStudy, TinyRunWritesTablesAndResumes) {
   const auto bad = dmvr::test::run_command(cmd + " --rays 0");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.output.find("rays in flight must be 1..32"), std::string::npos) << bad.output;
+}
+
+// The chapter 7 study script on a tiny run: neghip, sub-cubes of 8 and 16 at one view, the
+// default size over two views in the fixed model and one in RTL; its tables and charts appear,
+// every point is a CSV row, every image (model and RTL, any map) is the view's, and a second
+// run renders nothing.
+class LeapStudy : public dmvr::test::TempDirTest {};
+
+TEST_F(LeapStudy, TinyRunWritesTablesAndResumes) {
+  const std::string cmd = "DMVR_BIN=" DMVR_BIN " DMVR_DATA=" DMVR_SHARED_DATA
+                          " python3 " DMVR_SCRIPTS "/leap-study --out " + dir_.string() +
+                          " --size 10 --views 2 --rtl-views 1 --volumes neghip --sizes 8,16";
+  const auto first = dmvr::test::run_command(cmd);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("8 points, 0 already"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("3 RTL points, 0 already"), std::string::npos) << first.output;
+  EXPECT_EQ(lines_of(dir_ / "leap-study" / "results.csv").size(), 9u);
+  const std::vector<std::string> rtl = lines_of(dir_ / "leap-study" / "rtl.csv");
+  ASSERT_EQ(rtl.size(), 4u);
+  EXPECT_EQ(rtl[0].rfind("volume,view,map,subcube_size,cycles,", 0), 0u) << rtl[0];
+  const std::string text = text_of(dir_ / "leap-study.md");
+  EXPECT_NE(text.find("| neghip | classification |"), std::string::npos) << text;
+  EXPECT_NE(text.find("table 7.3"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(dir_ / "leap-study" / "empty.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "leap-study" / "fps.svg"));
+
+  const auto again = dmvr::test::run_command(cmd);
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("8 points, 8 already"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("3 RTL points, 3 already"), std::string::npos) << again.output;
+  const auto bad = dmvr::test::run_command(cmd + " --rtl-views 3");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--rtl-views 0..views"), std::string::npos) << bad.output;
 }
 
 }  // namespace

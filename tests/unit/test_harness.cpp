@@ -94,6 +94,13 @@ TEST(Watchdog, FiresNamingTheUnit) {
   }
 }
 
+// A watchdog made late in a run (after a long set-up) counts from its first call.
+TEST(Watchdog, CountsFromItsFirstCall) {
+  dmvr::sim::Watchdog dog("u", 10);
+  for (std::uint64_t c = 1000; c < 1010; ++c) dog.cycle(c, false);
+  EXPECT_THROW(dog.cycle(1010, false), Failure);
+}
+
 TEST(Watchdog, QuietWhenIdleOrMoving) {
   dmvr::sim::Watchdog dog("u", 3);
   for (std::uint64_t c = 0; c < 100; ++c) {

@@ -43,6 +43,9 @@ struct HardwareStats {
   unsigned ray_burst = 1;          // beats of one ray in a row
   uint64_t cycles = 0;
   uint64_t discarded_samples = 0;  // issued after early ray termination, dropped
+  // Space leaping: the map's build at the frame's start (in `cycles`), and the ranges'
+  // download before the frame (not in `cycles`; 0 by the back door).
+  uint64_t map_build_cycles = 0, ranges_load_cycles = 0;
   std::vector<StreamCycles> streams;
   std::optional<MemoryStats> memory;
 };

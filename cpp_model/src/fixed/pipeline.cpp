@@ -52,13 +52,16 @@ PixelResult render_ray_fixed(const FrameRegisters& regs, const VoxelMemory& memo
   bool empty = walk && leap->empty(walk->subcube());  // the walk's current sub-cube
   for (int64_t k = ray.k_first; k <= last; ++k) {
     // Leaps over the samples of empty sub-cubes (space_leap.h's rule): from k to the sub-cube's
-    // exit, never past k_last; in interval mode not from the sample entering the sub-cube.
-    while (walk && k < last) {
+    // exit, never past k_last nor more than kLeapRunMax in a row; in interval mode not from the
+    // sample entering the sub-cube.
+    int64_t run = 0;
+    while (walk && k < last && run < kLeapRunMax) {
       const bool entered = walk->seek(k);
       if (entered) empty = leap->empty(walk->subcube());
       if (!empty || (regs.intervals && (k == ray.k_first || entered))) break;
-      const int64_t to = std::min(walk->exit(), last);
+      const int64_t to = std::min({walk->exit(), last, k + kLeapRunMax - run});
       out.skipped += static_cast<uint64_t>(to - k);
+      run += to - k;
       k = to;
     }
     const Neighbourhood n = fetch(regs, memory, sample_position(ray, k));

@@ -1,8 +1,18 @@
 #include "dmvr/rpu/registers.h"
 
+#include <algorithm>
 #include <cstddef>
 
+#include "dmvr/fixed/space_leap.h"
+
 namespace dmvr::rpu {
+
+static_assert(LEAP_BITS == kLeapBits,
+              "dmvr_rpu_pkg::LEAP_BITS differs from cpp_model's kLeapBits (space_leap.h)");
+
+int hardware_subcube_log2(const FrameRegisters& regs) {
+  return std::min(regs.subcube_log2, regs.formats.dim_bits);
+}
 
 std::uint64_t pack_rgba(const TfEntry& e, const Formats& f) {
   const unsigned cw = static_cast<unsigned>(f.color_bits) + 1;
@@ -24,6 +34,7 @@ std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, const RayIs
   put(REG_RAY_SLOTS, rays.slots);
   put(REG_RAY_GANG, rays.gang);
   put(REG_RAY_BURST, rays.burst);
+  put(REG_SUBCUBE_LOG2, hardware_subcube_log2(regs));
   put3(REG_VOL_DIM, regs.vol_dim);
   put3(REG_ORG_00, regs.org_00);
   put3(REG_ORG_DU, regs.org_du);
@@ -36,7 +47,8 @@ std::vector<RegisterWrite> frame_program(const FrameRegisters& regs, const RayIs
   put(REG_MODE, std::int64_t{regs.mip} << MODE_MIP | std::int64_t{regs.shade} << MODE_SHADE |
                     std::int64_t{regs.intervals} << MODE_INTERVALS |
                     std::int64_t{regs.gmod} << MODE_GMOD |
-                    std::int64_t{regs.refl_map} << MODE_REFL_MAP);
+                    std::int64_t{regs.refl_map} << MODE_REFL_MAP |
+                    std::int64_t{regs.occupancy_zero} << MODE_OCCUPANCY_ZERO);
   put3(REG_LIGHT, regs.light);
   put3(REG_HALF, regs.half);
   put(REG_KA, regs.ka);

@@ -12,6 +12,8 @@
 #include "dmvr/error.h"
 #include "dmvr/fixed/host_setup.h"
 #include "dmvr/fixed/pipeline.h"
+#include "dmvr/fixed/space_leap.h"
+#include "dmvr/fixed/voxel_word.h"
 #include "dmvr/fixed_renderer.h"
 #include "dmvr/harness/failure.h"
 #include "dmvr/harness/formats_check.h"
@@ -59,6 +61,7 @@ class RpuSession {
     sim_->req_ready_i = 0;
     sim_->rsp_valid_i = 0;
     sim_->pix_ready_i = 0;
+    sim_->dl_valid_i = 0;
     sim_.reset();
   }
 
@@ -71,6 +74,56 @@ class RpuSession {
     return read_word(2 * index) | std::uint64_t{read_word(2 * index + 1)} << 32;
   }
 
+  // Space leaping's sub-cube ranges for the grid of sub-cubes of 2^log2 (REG_SUBCUBE_LOG2 and
+  // VOL_DIM written): cleared, then every voxel's density through dl_* in raster order, or by
+  // the back door each sub-cube's range from the model as a TABLE_RANGES write. Returns the
+  // cycles from the clear to the last voxel taken (0 by the back door).
+  std::uint64_t load_ranges(const VoxelMemory& voxels, const Formats& f, int log2,
+                            bool back_door) {
+    const std::uint64_t start = sim_.cycle();
+    write_word(2 * REG_CONTROL, 1u << CONTROL_CLEAR_RANGES);
+    while ((read(REG_CONTROL) >> STATUS_RANGES_BUSY) & 1) {
+    }
+    const SubcubeGrid grid = subcube_grid(voxels.dims, log2);
+    if (back_door) {
+      const std::vector<DensityRange> ranges = subcube_ranges(*voxels.words, voxels.dims, grid, f);
+      Vec3i c{};
+      for (c[2] = 0; c[2] < grid.counts[2]; ++c[2])
+        for (c[1] = 0; c[1] < grid.counts[1]; ++c[1])
+          for (c[0] = 0; c[0] < grid.counts[0]; ++c[0]) {
+            const DensityRange& r = ranges[static_cast<std::size_t>(grid.index(c))];
+            write(REG_TABLE_DATA,
+                  static_cast<std::uint64_t>(r.lo) |
+                      static_cast<std::uint64_t>(r.hi) << f.density_bits);
+            write(REG_TABLE_WRITE, static_cast<std::uint64_t>(grid.entry(c)) |
+                                       std::uint64_t{TABLE_RANGES} << 24);
+          }
+      return 0;
+    }
+    sim::Watchdog watchdog(sim_.name() + " ranges download", kWatchdogCycles);
+    const unsigned nb = static_cast<unsigned>(f.dim_bits);
+    Vec3i v{};
+    for (v[2] = 0; v[2] < voxels.dims[2]; ++v[2])
+      for (v[1] = 0; v[1] < voxels.dims[1]; ++v[1])
+        for (v[0] = 0; v[0] < voxels.dims[0]; ++v[0]) {
+          const std::uint64_t density =
+              static_cast<std::uint64_t>(unpack_voxel(voxels.read(v), f).density);
+          sim_->dl_data_i = static_cast<std::uint64_t>(v[0]) |
+                            static_cast<std::uint64_t>(v[1]) << nb |
+                            static_cast<std::uint64_t>(v[2]) << (2 * nb) | density << (3 * nb);
+          sim_->dl_valid_i = 1;
+          for (;;) {
+            sim_.eval();
+            const bool taken = sim_->dl_ready_o;
+            watchdog.cycle(sim_.cycle(), taken);
+            sim_.rising_edge();
+            if (taken) break;
+          }
+        }
+    sim_->dl_valid_i = 0;
+    return sim_.cycle() - start;
+  }
+
   // Starts the frame and runs it to its last pixel, `memory` (IdealMemory or SdramVoxelMemory)
   // answering the memory port. `window`, when given, records its pixel's start and end cycles.
   template <class Memory>
@@ -80,7 +133,7 @@ class RpuSession {
     const unsigned dim_bits = static_cast<unsigned>(regs.formats.dim_bits);
     const std::uint64_t pixels = static_cast<std::uint64_t>(regs.width) * regs.height;
 
-    write_word(2 * REG_CONTROL, 1);
+    write_word(2 * REG_CONTROL, 1u << CONTROL_START);
     if (!sim_->busy_o) {
       throw Error(sim_.name() + ": the frame did not start (status " +
                   std::to_string(read(REG_CONTROL)) + ")");
@@ -244,6 +297,14 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
   sim::require_formats(name, sim::package_formats<FixedPkg>(), regs.formats);
   const std::vector<RegisterWrite> program =
       frame_program(regs, options.rays);
+  // The registers and tables, then the sub-cube ranges when the frame leaps; the ranges'
+  // download cycles.
+  const auto prepare = [&](RpuSession<V>& session) -> std::uint64_t {
+    for (const RegisterWrite& w : program) session.write(w.index, w.value);
+    if (regs.subcube_log2 == 0) return 0;
+    return session.load_ranges(voxels, regs.formats, hardware_subcube_log2(regs),
+                               options.back_door);
+  };
 
   sim::TraceRequest trace;
   if (!options.trace_file.empty()) {
@@ -258,7 +319,7 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
       window.issued_by_start = window.pixel - std::min<std::uint64_t>(window.pixel,
                                                                       options.rays.slots - 1);
       RpuSession<V> probe(name, options.seed, {});
-      for (const RegisterWrite& w : program) probe.write(w.index, w.value);
+      prepare(probe);
       Image scratch(regs.width, regs.height);
       with_memory(voxels, options, [&](auto& memory) {
         probe.run_frame(regs, memory, scratch, {}, &window);
@@ -269,7 +330,7 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
   }
 
   RpuSession<V> session(name, options.seed, trace);
-  for (const RegisterWrite& w : program) session.write(w.index, w.value);
+  const std::uint64_t ranges_cycles = prepare(session);
   RenderResult result;
   result.image = Image(regs.width, regs.height);
   std::optional<MemoryStats> memory_stats;
@@ -286,6 +347,14 @@ RenderResult render_with(const FrameRegisters& regs, const VoxelMemory& voxels,
   s.samples = session.read(REG_SAMPLES);
   s.terminated_rays = session.read(REG_TERMINATED);
   HardwareStats hw;
+  if (regs.subcube_log2 != 0) {
+    const SubcubeGrid grid = subcube_grid(regs.vol_dim, regs.subcube_log2);
+    s.skipped_samples = session.read(REG_SKIPPED);
+    s.leap = LeapStats{1u << regs.subcube_log2, static_cast<std::uint64_t>(grid.size()),
+                       session.read(REG_EMPTY_SUBCUBES)};
+    hw.map_build_cycles = session.read(REG_MAP_CYCLES);
+    hw.ranges_load_cycles = ranges_cycles;
+  }
   hw.ray_slots = options.rays.slots;
   hw.ray_gang = options.rays.gang;
   hw.ray_burst = options.rays.burst;
@@ -320,10 +389,6 @@ const std::vector<MemoryOrganisation>& rtl_organisations() {
 RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats& formats,
                         const RtlOptions& options, const Progress& progress) {
   if (options.memory_latency < 1) throw Error("rtl: the memory latency must be at least 1");
-  if (scene.hardware.space_leaping)
-    throw Error(scene.path.string() +
-                ": hardware.space_leaping: the RTL does not leap yet (issue 7); render it with "
-                "--model fixed");
   const RayIssue& rays = options.rays;
   if (rays.slots < 1 || rays.slots > RAY_SLOTS_MAX) {
     throw Error("rtl: " + std::to_string(rays.slots) + " rays in flight; 1 to " +
@@ -350,6 +415,16 @@ RenderResult render_rtl(const Scene& scene, const Volume& volume, const Formats&
   const FixedVolume fv = prepare_fixed_volume(volume, scene.volume.gradient, formats);
   const FrameRegisters regs = make_frame_registers(scene, volume, fv.mapping, formats);
   const VoxelMemory voxels{fv.dims, &fv.words};
+  if (regs.subcube_log2 != 0) {
+    const SubcubeGrid grid = subcube_grid(regs.vol_dim, hardware_subcube_log2(regs));
+    if (grid.entry_bits() > static_cast<int>(MAP_ADDR_BITS))
+      throw Error(scene.path.string() + ": hardware.subcube_size " +
+                  std::to_string(1u << regs.subcube_log2) + ": " +
+                  std::to_string(grid.counts[0]) + "x" + std::to_string(grid.counts[1]) + "x" +
+                  std::to_string(grid.counts[2]) + " sub-cubes need " +
+                  std::to_string(grid.entry_bits()) + " bits of map address; the RTL's map has " +
+                  std::to_string(MAP_ADDR_BITS) + " (use larger sub-cubes)");
+  }
   try {
 #define DMVR_RPU_RENDER(name, cls)                                                          \
   if (options.config == #name)                                                              \

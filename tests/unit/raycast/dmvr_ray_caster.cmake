@@ -1,9 +1,9 @@
 # dmvr_ray_caster (hdl/raycast/dmvr_ray_caster.sv, with dmvr_rsqrt and dmvr_fifo_sync) against
 # dmvr::cast_ray() and dmvr::sample_position(): verilated in the default and narrow
-# configurations and with 8 ray slots, the Yosys xc7 netlist of 8 ray slots (one netlist: the
+# configurations and with 8 ray slots (and leaped runs of at most 7), the Yosys xc7 netlist of 8 ray slots (one netlist: the
 # general case, which the test also runs with one slot in use), the unit test (whole frames) and
 # synthesis for xc7 and xcv. Variables are prefixed caster_; its own library dmvr_rtl_caster.
-set(caster_rtl hdl/common/dmvr_fifo_sync.sv hdl/raycast/dmvr_rsqrt.sv
+set(caster_rtl hdl/pkg/dmvr_skip_pkg.sv hdl/common/dmvr_fifo_sync.sv hdl/raycast/dmvr_rsqrt.sv
   hdl/raycast/dmvr_ray_caster.sv)
 set(caster_includes "")
 set(caster_models "")
@@ -15,18 +15,23 @@ foreach(config IN ITEMS default narrow)
   string(APPEND caster_includes "#include \"Vdmvr_ray_caster_${config}_dmvr_fixed_pkg.h\"\n")
   string(APPEND caster_models " X(${config}, Vdmvr_ray_caster_${config})")
 endforeach()
-# 8 ray slots; RayBits 15 leaves 12 pixel bits, more than the test's frames have pixels.
+# 8 ray slots; RayBits 15 leaves 12 pixel bits, more than the test's frames have pixels;
+# LeapBits 3 caps runs of leaped samples at 7, so that the cap is met often.
 set(caster_slots_ray_bits 15)
+set(caster_slots_leap_bits 3)
 dmvr_verilate(dmvr_rtl_caster TOP dmvr_ray_caster PREFIX Vdmvr_ray_caster_slots TRACE
   PARAMS RaySlots=8 RayBits=${caster_slots_ray_bits}
+    LeapBits=${caster_slots_leap_bits}
   SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})
 string(APPEND caster_includes "#include \"Vdmvr_ray_caster_slots.h\"\n")
 string(APPEND caster_includes "#include \"Vdmvr_ray_caster_slots_dmvr_fixed_pkg.h\"\n")
 set(caster_defs DMVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  DMVR_CASTER_SLOTS_RAY_BITS=${caster_slots_ray_bits})
+  DMVR_CASTER_SLOTS_RAY_BITS=${caster_slots_ray_bits}
+  DMVR_CASTER_SLOTS_LEAP_BITS=${caster_slots_leap_bits})
 if(DMVR_NETLIST_TESTS)
   dmvr_verilate(dmvr_rtl_caster TOP dmvr_ray_caster PREFIX Vdmvr_ray_caster_slots_netlist
     NETLIST xc7 PARAMS RaySlots=8 RayBits=${caster_slots_ray_bits}
+    LeapBits=${caster_slots_leap_bits}
     SOURCES hdl/pkg/dmvr_fixed_pkg.sv ${caster_rtl})
   string(APPEND caster_includes "#include \"Vdmvr_ray_caster_slots_netlist.h\"\n")
   list(APPEND caster_defs DMVR_NETLIST)

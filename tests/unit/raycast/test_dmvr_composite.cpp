@@ -6,9 +6,10 @@
 // alphas from 0 to 1.0, opaque runs; terminated rays whose tail the caster cut short), frames
 // of ERT values from 0 to 2^Q, random source idles and sink stalls, in the default and narrow
 // configurations and on the Yosys xc7 netlist of 8 slots. Every pixel beat is
-// scoreboarded; stop_o and discarded_o, samples_o are compared with the model at every cycle
-// (stop_o and stop_ray_o one cycle after the terminating sample is taken, the counters counting
-// the beats taken so far).
+// scoreboarded; stop_o and discarded_o, samples_o, skipped_o are compared with the model at
+// every cycle (stop_o and stop_ray_o one cycle after the terminating sample is taken, the
+// counters counting the beats taken so far; every beat carries a random leaped count, which
+// skipped_o adds for the composited ones only, a cycle later).
 // MIP frames (one beat per ray, random tables, empty rays) alternate with compositing frames.
 // With ray slots (RaySlots 8) the rays interleave beat by beat (each slot's in order), so every
 // slot's Acc, Col and dropping state are exercised side by side.
@@ -55,7 +56,8 @@ using dmvr::unit::ParamName;
 constexpr const char* kUnit = "dmvr_composite";
 constexpr std::uint64_t kWatchdogCycles = 2000;
 constexpr unsigned kLatency = 3;  // ending sample in -> pixel out
-constexpr unsigned kRayBits = 8;  // the RTL's default RayBits
+constexpr unsigned kRayBits = 8;   // the RTL's default RayBits
+constexpr unsigned kLeapBits = 8;  // and LeapBits
 
 // The unit's ports behind a class-independent face.
 class CompositePorts {
@@ -70,6 +72,7 @@ class CompositePorts {
   virtual std::uint64_t stop_ray() = 0;
   virtual std::uint64_t discarded() = 0;
   virtual std::uint64_t samples() = 0;
+  virtual std::uint64_t skipped() = 0;
   virtual void tick() = 0;
   virtual void reset() = 0;
   virtual std::uint64_t cycle() const = 0;
@@ -95,6 +98,7 @@ class CompositeDut final : public CompositePorts {
   std::uint64_t stop_ray() override { return sim_->stop_ray_o; }
   std::uint64_t discarded() override { return sim_->discarded_o; }
   std::uint64_t samples() override { return sim_->samples_o; }
+  std::uint64_t skipped() override { return sim_->skipped_o; }
   void tick() override { sim_.tick(); }
   void reset() override { sim_.reset(); }
   std::uint64_t cycle() const override { return sim_.cycle(); }
@@ -143,6 +147,7 @@ struct Beat {
   bool terminates = false;  // reaches ERT before the ray's last sample: stop_o next cycle
   bool dropped = false;     // after the terminating sample: taken, dropped, counted
   bool composited = false;  // counted by samples_o
+  std::uint64_t leaped = 0; // its ctl leaped field, which skipped_o adds if composited
   std::uint64_t ray = 0;    // its ctl ray field
   bool ends = false;        // its ray's pixel follows it: `pixel` (rgb, terminated, ray)
   std::uint64_t pixel = 0;
@@ -170,14 +175,21 @@ class Stimulus {
   // Bit position of the ctl field (first, last, empty, ray).
   unsigned ctl_lsb() const { return 3 * (f_.color_bits + 1) + f_.alpha_bits + 1; }
 
+  // A random leaped count: mostly 0, often 1 or the largest.
+  std::uint64_t leaped() {
+    const unsigned r = rng_.below(10);
+    return r < 5 ? 0 : r < 7 ? 1 : r < 8 ? (std::uint64_t{1} << kLeapBits) - 1
+                                         : rng_.bits(kLeapBits);
+  }
+
   std::uint64_t pack(const std::array<std::int64_t, 3>& c, std::int64_t a, bool first,
-                     bool last, bool empty, std::uint64_t ray) const {
+                     bool last, bool empty, std::uint64_t ray, std::uint64_t leaped) const {
     const unsigned cw = f_.color_bits + 1;
     std::uint64_t d = 0;
     for (int i = 0; i < 3; ++i) d |= static_cast<std::uint64_t>(c[i]) << (i * cw);
     d |= static_cast<std::uint64_t>(a) << (3 * cw);
     const std::uint64_t ctl = std::uint64_t{first} | std::uint64_t{last} << 1 |
-                              std::uint64_t{empty} << 2 | ray << 3;
+                              std::uint64_t{empty} << 2 | ray << 3 | leaped << (3 + kRayBits);
     return d | ctl << ctl_lsb();
   }
 
@@ -205,8 +217,8 @@ class Stimulus {
     if (n == 0) {
       // The empty beat's other fields are ignored: random bits there.
       const std::uint64_t junk = rng_.bits(ctl_lsb());
-      ray.beats.push_back({junk | pack({0, 0, 0}, 0, true, true, true, id), false, false, false,
-                           id});
+      ray.beats.push_back({junk | pack({0, 0, 0}, 0, true, true, true, id, leaped()), false,
+                           false, false, 0, id});
       ray.pixel = 0;
       ray.mark_end(id);
       return ray;
@@ -234,7 +246,8 @@ class Stimulus {
         a = unit_value(f_.alpha_bits, 25, 15);
       }
       const bool last = k == n - 1;
-      Beat beat{pack(c, a, k == 0, last, false, id), false, false, false, id};
+      const std::uint64_t leap = leaped();
+      Beat beat{pack(c, a, k == 0, last, false, id, leap), false, false, false, leap, id};
       if (ended) {
         beat.dropped = true;
       } else if (a != 0) {
@@ -275,10 +288,10 @@ class Stimulus {
     const bool empty = rng_.percent(10);
     const std::int64_t j = rng_.below(static_cast<std::uint32_t>(regs.tf.size()));
     const dmvr::TfEntry& e = regs.tf[static_cast<std::size_t>(j)];
-    const std::uint64_t data = empty ? rng_.bits(ctl_lsb()) | pack({0, 0, 0}, 0, true, true,
-                                                                    true, id)
-                                     : pack({e.r, e.g, e.b}, e.a, true, true, false, id);
-    ray.beats.push_back({data, false, false, false, id});
+    const std::uint64_t data =
+        empty ? rng_.bits(ctl_lsb()) | pack({0, 0, 0}, 0, true, true, true, id, leaped())
+              : pack({e.r, e.g, e.b}, e.a, true, true, false, id, leaped());
+    ray.beats.push_back({data, false, false, false, 0, id});
     const std::array<std::uint8_t, 3> px =
         dmvr::mip_pixel(empty ? -1 : j << f_.weight_bits, regs);
     ray.pixel = px[0] | (std::uint64_t{px[1]} << 8) | (std::uint64_t{px[2]} << 16);
@@ -332,7 +345,7 @@ struct Frame {
 
 struct RunStats {
   StreamLog log;
-  std::uint64_t pixels = 0, samples = 0, terminated = 0, discarded = 0;
+  std::uint64_t pixels = 0, samples = 0, terminated = 0, discarded = 0, skipped = 0;
   std::uint64_t graded = 0;  // pixels with a channel strictly between 0 and 255
 };
 
@@ -352,12 +365,14 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
   std::uint64_t stop_ray = 0;       // the model's stop_ray_o when stop_o is high
   std::uint64_t discarded = 0;      // the model's discarded_o
   std::uint64_t samples = 0;        // the model's samples_o
-  const auto check_counters = [&](bool stop, std::uint64_t ray, std::uint64_t dropped,
-                                  std::uint64_t composited) {
-    check_port(bench.label, dut.cycle(), "stop_o", dut.stop(), stop);
-    if (stop) check_port(bench.label, dut.cycle(), "stop_ray_o", dut.stop_ray(), ray);
-    check_port(bench.label, dut.cycle(), "discarded_o", dut.discarded(), dropped);
-    check_port(bench.label, dut.cycle(), "samples_o", dut.samples(), composited);
+  std::uint64_t skipped = 0;        // the model's skipped_o
+  std::uint64_t skipped_next = 0;   // the beat taken last, added at the coming edge
+  const auto check_counters = [&] {
+    check_port(bench.label, dut.cycle(), "stop_o", dut.stop(), stop_next);
+    if (stop_next) check_port(bench.label, dut.cycle(), "stop_ray_o", dut.stop_ray(), stop_ray);
+    check_port(bench.label, dut.cycle(), "discarded_o", dut.discarded(), discarded);
+    check_port(bench.label, dut.cycle(), "samples_o", dut.samples(), samples);
+    check_port(bench.label, dut.cycle(), "skipped_o", dut.skipped(), skipped);
   };
 
   dut.drive(false, 0, false, 0, false);
@@ -376,11 +391,13 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
       const std::uint64_t in_data = source.data();
       dut.drive(in_valid, in_data, sink.ready(), static_cast<std::uint64_t>(frame.ert),
                 frame.mip);
-      check_counters(stop_next, stop_ray, discarded, samples);
+      check_counters();
       bool moved = false;
       const bool in_ready = dut.in_ready();
       stats.log.in_stalls += in_ready ? 0 : 1;
       stop_next = false;
+      skipped += skipped_next;
+      skipped_next = 0;
       if (source.edge(in_ready)) {
         const Beat beat = sent.front();
         sent.pop_front();
@@ -388,6 +405,7 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
         stop_ray = beat.ray;
         discarded += beat.dropped ? 1 : 0;
         samples += beat.composited && !frame.mip ? 1 : 0;
+        skipped_next = beat.composited && !frame.mip ? beat.leaped : 0;
         stats.log.in_at.push_back(dut.cycle());
         moved = true;
       }
@@ -404,9 +422,11 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
     // Drained: nothing more comes out; ERT may change.
     for (int i = 0; i < 3; ++i) {
       dut.drive(false, 0, true, static_cast<std::uint64_t>(frame.ert), frame.mip);
-      check_counters(stop_next, stop_ray, discarded, samples);
+      check_counters();
       check_port(bench.label, dut.cycle(), "pixel_valid_o (drained)", dut.pixel_valid(), false);
       stop_next = false;
+      skipped += skipped_next;
+      skipped_next = 0;
       dut.tick();
     }
     for (const Ray& ray : frame.rays) {
@@ -424,6 +444,7 @@ RunStats run(const TrafficProfile& profile, const std::vector<Frame>& frames,
   }
   pixels.finish(dut.cycle());
   stats.discarded = discarded;
+  stats.skipped = skipped;
   return stats;
 }
 
@@ -455,6 +476,7 @@ TEST_P(CompositeRandom, MatchesModel) {
   EXPECT_GT(stats.pixels - stats.terminated, 300u);
   EXPECT_GT(stats.graded, 300u);
   EXPECT_GT(stats.discarded, 100u);
+  EXPECT_GT(stats.skipped, 1000u);
 }
 
 // MIP frames between compositing frames: every ray one beat, the pixel of mip_pixel(), no

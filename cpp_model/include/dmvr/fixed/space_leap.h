@@ -17,6 +17,9 @@
 //     at the density of a sample outside. Later samples there are leaped: a segment from any
 //     density of the sub-cube's range touches an interval iff one from any other does (no
 //     interval meets the range), so the next composited sample classifies as without leaping.
+//   - in both, at most kLeapRunMax samples in a row: the next one is composited. A beat
+//     carries the count of samples leaped before it to compositing (which counts those of the
+//     beats it keeps), in LEAP_BITS bits (hdl/pkg/dmvr_rpu_pkg.sv, mirrored below).
 // Every leaped sample is transparent and leaves the accumulators as they are, so the image and
 // the ray's termination are those without leaping; composited + leaped samples are the
 // samples without leaping.
@@ -30,6 +33,11 @@
 #include "dmvr/fixed/ray_caster.h"
 
 namespace dmvr {
+
+// The width of a beat's count of samples leaped before it (dmvr_rpu_pkg::LEAP_BITS, checked
+// against the verilated package in sim/rpu), and so the longest run of leaped samples.
+inline constexpr int kLeapBits = 8;
+inline constexpr int64_t kLeapRunMax = (int64_t{1} << kLeapBits) - 1;
 
 // The sub-cube grid of a volume: ceil(n_a / S) sub-cubes per axis, x fastest.
 struct SubcubeGrid {

@@ -15,10 +15,12 @@ class Watchdog {
   Watchdog(std::string unit, std::uint64_t limit) : unit_(std::move(unit)), limit_(limit) {}
 
   // Once per cycle: `moved` = some beat moved on some interface at this edge, `busy` = the test
-  // still waits for something (an idle test with nothing to send is not a hang).
+  // still waits for something (an idle test with nothing to send is not a hang). The count
+  // starts at the first call.
   void cycle(std::uint64_t now, bool moved, bool busy = true) {
-    if (moved || !busy) {
+    if (moved || !busy || !started_) {
       last_ = now;
+      started_ = true;
       return;
     }
     if (now - last_ >= limit_) {
@@ -32,6 +34,7 @@ class Watchdog {
   std::string unit_;
   std::uint64_t limit_;
   std::uint64_t last_ = 0;
+  bool started_ = false;
 };
 
 }  // namespace dmvr::sim

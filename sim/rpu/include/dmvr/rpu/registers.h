@@ -44,6 +44,7 @@ namespace dmvr::rpu {
   X(REG_RAY_SLOTS, 69) \
   X(REG_RAY_GANG, 70) \
   X(REG_RAY_BURST, 71) \
+  X(REG_SUBCUBE_LOG2, 72) \
   X(REG_CYCLES, 80) \
   X(REG_SAMPLES, 81) \
   X(REG_RAYS, 82) \
@@ -53,21 +54,31 @@ namespace dmvr::rpu {
   X(REG_STALLS, 86) \
   X(REG_ISSUED, 94) \
   X(REG_IDLES, 95) \
-  X(NUM_REGS, 103) \
+  X(REG_SKIPPED, 103) \
+  X(REG_EMPTY_SUBCUBES, 104) \
+  X(REG_MAP_CYCLES, 105) \
+  X(NUM_REGS, 106) \
   X(RAY_SLOTS_MAX, 32) \
+  X(LEAP_BITS, 8) \
+  X(MAP_ADDR_BITS, 12) \
   X(MODE_MIP, 0) \
   X(MODE_SHADE, 1) \
   X(MODE_INTERVALS, 2) \
   X(MODE_GMOD, 3) \
   X(MODE_REFL_MAP, 4) \
+  X(MODE_OCCUPANCY_ZERO, 5) \
+  X(CONTROL_START, 0) \
+  X(CONTROL_CLEAR_RANGES, 1) \
   X(STATUS_BUSY, 0) \
   X(STATUS_WRITE_WHILE_BUSY, 1) \
   X(STATUS_BAD_START, 2) \
+  X(STATUS_RANGES_BUSY, 3) \
   X(TABLE_TF, 0) \
   X(TABLE_SPEC, 1) \
   X(TABLE_SEED, 2) \
   X(TABLE_REFL_DIFFUSE, 3) \
   X(TABLE_REFL_SPECULAR, 4) \
+  X(TABLE_RANGES, 5) \
   X(STREAM_SAMPLE, 0) \
   X(STREAM_MEM_REQ, 1) \
   X(STREAM_VOXELS, 2) \
@@ -95,6 +106,10 @@ struct RegisterWrite {
   unsigned index = 0;
   std::uint64_t value = 0;
 };
+
+// SUBCUBE_LOG2 for a leaping frame: its L, capped at DIM_BITS (larger sub-cubes hold the whole
+// volume too, as one sub-cube).
+int hardware_subcube_log2(const FrameRegisters& regs);
 
 // How the caster issues the rays in flight (docs/interfaces.md §8.10).
 struct RayIssue {

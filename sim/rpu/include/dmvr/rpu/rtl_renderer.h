@@ -31,7 +31,9 @@ struct RtlOptions {
   unsigned cas_latency = 2;        // sdram: 2 or 3
   bool xy_bank_map = false;        // sdram: the xy bank map instead of the linear one
   unsigned address_fifo_limit = 8; // sdram: words per address FIFO, 1..8 (sim::kAddressFifoDepth)
-  bool back_door = false;          // sdram: the volume into the SDRAMs' rows, not through wr_*
+  // The volume by the back door: into the SDRAMs' rows (sdram), not through wr_*, and when
+  // leaping, the sub-cube ranges as TABLE_RANGES writes (either memory), not through dl_*.
+  bool back_door = false;
   bool word_cache = false;         // sdram: each memory's word cache serves repeated reads
   // How the rays in flight issue: 16 in gangs of 8, bursts of 8 (docs/rays.md says why).
   RayIssue rays{16, 8, 8};
