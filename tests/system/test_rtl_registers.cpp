@@ -10,6 +10,7 @@
 
 #include "Vdmvr_rpu_default.h"
 #include "dmvr/harness/simulation.h"
+#include "dmvr/rpu/register_port.h"
 #include "dmvr/rpu/registers.h"
 
 namespace {
@@ -30,18 +31,11 @@ class Rpu {
     write(REG_RAY_SLOTS, 1);
     for (unsigned a = 0; a < 3; ++a) write(REG_VOL_DIM + a, 64);
   }
-  void write(unsigned index, std::uint64_t value) {
-    word(2 * index, static_cast<std::uint32_t>(value));
-    word(2 * index + 1, static_cast<std::uint32_t>(value >> 32));
-  }
-  std::uint64_t status() {
-    sim_->reg_addr_i = 2 * REG_CONTROL;
-    sim_.tick();
-    return sim_->reg_rdata_o;
-  }
+  void write(unsigned index, std::uint64_t value) { write_register(sim_, index, value); }
+  std::uint64_t status() { return read_word(sim_, 2 * REG_CONTROL); }
   // Clears the ranges and waits for the clear to end.
   void clear() {
-    word(2 * REG_CONTROL, 1u << CONTROL_CLEAR_RANGES);
+    write_word(sim_, 2 * REG_CONTROL, 1u << CONTROL_CLEAR_RANGES);
     ASSERT_TRUE((status() >> STATUS_RANGES_BUSY) & 1);
     for (int i = 0; i < 100000 && ((status() >> STATUS_RANGES_BUSY) & 1); ++i) {
     }
@@ -49,7 +43,7 @@ class Rpu {
   }
   // Starts a frame: true if it ran (to its one pixel), false if the start was refused.
   bool frame() {
-    word(2 * REG_CONTROL, 1u << CONTROL_START);
+    write_word(sim_, 2 * REG_CONTROL, 1u << CONTROL_START);
     if (!sim_->busy_o) {
       EXPECT_TRUE((status() >> STATUS_BAD_START) & 1);
       return false;
@@ -61,13 +55,6 @@ class Rpu {
   }
 
  private:
-  void word(unsigned address, std::uint32_t value) {
-    sim_->reg_we_i = 1;
-    sim_->reg_addr_i = address;
-    sim_->reg_wdata_i = value;
-    sim_.tick();
-    sim_->reg_we_i = 0;
-  }
   dmvr::sim::Clocked<Vdmvr_rpu_default> sim_;
 };
 
