@@ -63,9 +63,13 @@ ImageDifference compare_images(const Image& a, const Image& b) {
                 " one");
   ImageDifference d;
   const std::size_t pixels = static_cast<std::size_t>(a.width) * a.height;
-  std::size_t identical = 0;
+  std::size_t identical = 0, coverage = 0;
   double squared = 0.0;
   for (std::size_t p = 0; p < pixels; ++p) {
+    const auto black = [p](const Image& im) {
+      return im.rgb[p * 3] == 0 && im.rgb[p * 3 + 1] == 0 && im.rgb[p * 3 + 2] == 0;
+    };
+    coverage += black(a) != black(b);
     bool same = true;
     for (int c = 0; c < 3; ++c) {
       const int e = std::abs(int(a.rgb[p * 3 + c]) - int(b.rgb[p * 3 + c]));
@@ -76,6 +80,7 @@ ImageDifference compare_images(const Image& a, const Image& b) {
     identical += same;
   }
   d.identical_fraction = static_cast<double>(identical) / pixels;
+  d.coverage_difference = static_cast<double>(coverage) / pixels;
   if (squared > 0) d.psnr_db = 10.0 * std::log10(255.0 * 255.0 / (squared / (pixels * 3.0)));
   d.ssim = mean_ssim(a, b);
   return d;

@@ -2,6 +2,7 @@
 // one with their type and range, and rejects whatever keys are left.
 #include "dmvr/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "dmvr/displacement_map.h"
 #include "dmvr/error.h"
 
 namespace dmvr {
@@ -292,18 +294,76 @@ void read_shading(ObjectReader r, ShadingSpec& s) {
   r.finish();
 }
 
+void read_surface(ObjectReader r, SurfaceSpec& s, const std::filesystem::path& scene) {
+  r.choice("base", s.base, {{"icosphere", SurfaceBase::icosphere}, {"plane", SurfaceBase::plane},
+                            {"teapot", SurfaceBase::teapot}});
+  r.integer("level", s.level, 0, 7);
+  r.integer("divisions", s.divisions, 1, 1024);
+  if (s.base == SurfaceBase::icosphere && r.has("divisions"))
+    r.fail_at(r.key_path("divisions"), "is for the plane and the teapot (the icosphere takes "
+                                       "\"level\")");
+  if (s.base != SurfaceBase::icosphere && r.has("level"))
+    r.fail_at(r.key_path("level"), "is for the icosphere (the others take \"divisions\")");
+  if (s.base != SurfaceBase::teapot && r.has("patches"))
+    r.fail_at(r.key_path("patches"), "is for the teapot");
+  if (s.base == SurfaceBase::teapot) {
+    const std::string patches = r.string("patches").value_or("meshes/newell_teapot.txt");
+    s.patches = resolve_data_path(patches, scene, r.key_path("patches"), r);
+  }
+  if (r.has("map")) {
+    ObjectReader m = r.child("map");
+    auto file = m.string("file");
+    auto synthetic = m.string("synthetic");
+    if (file.has_value() == synthetic.has_value())
+      m.fail("give exactly one of \"file\" and \"synthetic\"");
+    if (file) {
+      s.map_file = resolve_data_path(*file, scene, m.key_path("file"), m);
+      s.map_synthetic.clear();
+      if (m.has("size")) m.fail_at(m.key_path("size"), "is for synthetic maps");
+    } else {
+      const auto& names = synthetic_displacement_map_names();
+      if (std::find(names.begin(), names.end(), *synthetic) == names.end())
+        m.fail_at(m.key_path("synthetic"), "'" + *synthetic + "' is not one of waves, bumps, "
+                                           "step, text, constant");
+      s.map_synthetic = *synthetic;
+      m.integer("size", s.map_size, 1, 4096);
+    }
+    m.finish();
+  }
+  r.number("scale", s.scale, -10.0, 10.0);
+  r.choice("technique", s.technique,
+           {{"scan", DisplaceTechnique::scan}, {"bump", DisplaceTechnique::bump},
+            {"reference", DisplaceTechnique::reference}});
+  if (auto c = r.vec3("color")) {
+    for (int k = 0; k < 3; ++k)
+      if ((*c)[k] < 0.0 || (*c)[k] > 1.0)
+        r.fail_at(r.key_path("color"), "values must be in [0, 1]");
+    s.colour = *c;
+  }
+  r.finish();
+}
+
 }  // namespace
 
 Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& file) {
   Scene scene;
   scene.path = file;
   ObjectReader r(doc, "", file.string());
-  if (!r.has("volume")) r.fail("needs a \"volume\" block");
-  read_volume(r.child("volume"), scene.volume, file);
+  if (r.has("surface") == r.has("volume"))
+    r.fail("needs exactly one of a \"volume\" and a \"surface\" block");
   if (r.has("camera")) read_camera(r.child("camera"), scene.camera);
+  if (r.has("shading")) read_shading(r.child("shading"), scene.shading);
+  if (r.has("surface")) {
+    for (const char* key : {"transfer_function", "sampling", "mode", "early_ray_termination",
+                            "exact", "hardware"})
+      if (r.has(key)) r.fail_at(key, "is a volume key; a surface scene does not take it");
+    read_surface(r.child("surface"), scene.surface.emplace(), file);
+    r.finish();
+    return scene;
+  }
+  read_volume(r.child("volume"), scene.volume, file);
   if (r.has("transfer_function"))
     read_transfer_function(r.child("transfer_function"), scene);
-  if (r.has("shading")) read_shading(r.child("shading"), scene.shading);
   {
     ObjectReader s = r.child("sampling");
     s.number("step", scene.step, 1.0 / 64.0, 16.0);

@@ -5,12 +5,15 @@
 #include <cmath>
 #include <vector>
 
+#include "dmvr/error.h"
 #include "dmvr/synthetic.h"
 #include "dmvr/volume_io.h"
 
 namespace dmvr {
 
 Volume load_scene_volume(const Scene& scene) {
+  if (scene.surface)
+    throw Error(scene.path.string() + ": is a displacement scene; it has no volume");
   Volume volume = scene.volume.file.empty()
                       ? make_synthetic(scene.volume.synthetic, scene.volume.size,
                                        scene.volume.bits)

@@ -18,12 +18,16 @@ double bounding_radius(const Volume& volume) {
 }
 
 View make_view(const CameraSpec& camera, const Volume& volume) {
+  return make_view(camera, 0.5 * box_extent(volume), bounding_radius(volume));
+}
+
+View make_view(const CameraSpec& camera, const glm::dvec3& centre, double radius) {
   View v;
   v.projection = camera.projection;
   v.width = camera.width;
   v.height = camera.height;
-  v.box_centre = 0.5 * box_extent(volume);
-  v.box_radius = bounding_radius(volume);
+  v.box_centre = centre;
+  v.box_radius = radius;
 
   glm::dvec3 up_hint = camera.up;
   if (camera.has_orbit) {

@@ -1,5 +1,6 @@
 // dmvr: one program that drives every model (DESIGN §6).
 //   dmvr render SCENE -o OUT.png [--model NAME] [--config NAME] [--stats STATS.json] [RTL]
+//               [--mesh OUT.ply]                    (displacement scenes: the displaced mesh)
 //   dmvr compare SCENE [--models A,B,...] [--config NAME] [--reference IMAGE] [--json OUT.json]
 //                [RTL]
 //   RTL options (--model rtl only): --ray-slots N, --memory ideal|sdram, --memory-latency N,
@@ -34,6 +35,7 @@
 #include "dmvr/metrics.h"
 #include "dmvr/scene.h"
 #include "dmvr/scene_volume.h"
+#include "dmvr/surface_render.h"
 #include "models.h"
 #include "sweep.h"
 #include "synth.h"
@@ -335,11 +337,51 @@ json difference_json(const std::string& a, const std::string& b, const dmvr::Ima
           {"identical_fraction", d.identical_fraction},
           {"max_error", d.max_error},
           {"psnr_db", std::isinf(d.psnr_db) ? json(nullptr) : json(d.psnr_db)},
-          {"ssim", d.ssim}};
+          {"ssim", d.ssim},
+          {"coverage_difference", d.coverage_difference}};
+}
+
+// Displacement scenes have the float model only so far.
+void check_surface_models(const dmvr::Scene& scene, const std::vector<std::string>& models) {
+  for (const std::string& m : models)
+    if (m != "float")
+      throw dmvr::Error(scene.path.string() + ": a displacement scene has the float model only "
+                        "so far, not '" + m + "' (use --model float)");
+}
+
+std::string technique_name(dmvr::DisplaceTechnique t) {
+  switch (t) {
+    case dmvr::DisplaceTechnique::scan: return "scan";
+    case dmvr::DisplaceTechnique::bump: return "bump";
+    case dmvr::DisplaceTechnique::reference: return "reference";
+  }
+  return "";
+}
+
+json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene) {
+  const dmvr::ScanStats& s = r.scan;
+  json j = {{"model", "float"},
+            {"scene", scene.path.string()},
+            {"width", scene.camera.width},
+            {"height", scene.camera.height},
+            {"technique", technique_name(scene.surface->technique)},
+            {"wall_seconds", r.wall_seconds},
+            {"vertices", r.mesh.positions.size()},
+            {"triangles", r.mesh.triangles.size()}};
+  if (scene.surface->technique == dmvr::DisplaceTechnique::scan) {
+    j["base_triangles"] = s.base_triangles;
+    j["clipped_triangles"] = s.clipped_triangles;
+    j["culled_triangles"] = s.culled_triangles;
+    j["scanned_triangles"] = s.scanned_triangles;
+    j["rows"] = s.rows;
+    j["emitted_triangles_per_base_triangle"] =
+        s.base_triangles ? static_cast<double>(s.emitted_triangles) / s.base_triangles : 0.0;
+  }
+  return j;
 }
 
 struct RenderArgs {
-  std::string scene, output, model = "float", config = "default", stats;
+  std::string scene, output, model = "float", config = "default", stats, mesh;
   RtlArgs rtl;
 };
 
@@ -348,6 +390,18 @@ int run_render(const RenderArgs& args) {
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   check_writable_location(args.output, "image");
   if (!args.stats.empty()) check_writable_location(args.stats, "statistics");
+  if (!args.mesh.empty() && !scene.surface)
+    throw dmvr::Error("--mesh is for displacement scenes; " + args.scene + " is a volume scene");
+  if (!args.mesh.empty()) check_writable_location(args.mesh, "mesh");
+  if (scene.surface) {
+    check_surface_models(scene, {args.model});
+    rtl_options(args.rtl, args.config, false);  // refuses RTL options
+    const dmvr::SurfaceResult r = dmvr::render_surface(scene);
+    dmvr::write_png(r.image, args.output);
+    if (!args.mesh.empty()) dmvr::write_ply(r.mesh, args.mesh);
+    if (!args.stats.empty()) write_json(surface_stats_json(r, scene), args.stats);
+    return 0;
+  }
   const dmvr::rpu::RtlOptions rtl = rtl_options(args.rtl, args.config, args.model == "rtl");
   const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   const dmvr::RenderResult r =
@@ -370,6 +424,11 @@ int run_compare(const CompareArgs& args) {
   if (!args.json_out.empty()) check_writable_location(args.json_out, "comparison");
   const std::vector<std::string> models =
       args.models.empty() ? dmvr::default_compare_models() : args.models;
+  if (scene.surface) {
+    check_surface_models(scene, models);
+    if (args.reference.empty())
+      throw dmvr::Error(args.scene + ": with the float model alone, compare needs --reference");
+  }
   const dmvr::rpu::RtlOptions rtl = rtl_options(
       args.rtl, args.config, std::find(models.begin(), models.end(), "rtl") != models.end());
   std::vector<std::pair<std::string, dmvr::Image>> images;
@@ -382,12 +441,19 @@ int run_compare(const CompareArgs& args) {
                         std::to_string(scene.camera.height));
     images.emplace_back("reference", std::move(ref));
   }
-  const dmvr::Volume volume = dmvr::load_scene_volume(scene);
   json stats = json::object();
-  for (const std::string& m : models) {
-    dmvr::RenderResult r = dmvr::run_model(m, scene, volume, formats, terminal_progress(m), rtl);
-    stats[m] = stats_json(r.stats, m, args.config, scene);
-    images.emplace_back(m, std::move(r.image));
+  if (scene.surface) {
+    dmvr::SurfaceResult r = dmvr::render_surface(scene);
+    stats["float"] = surface_stats_json(r, scene);
+    images.emplace_back("float", std::move(r.image));
+  } else {
+    const dmvr::Volume volume = dmvr::load_scene_volume(scene);
+    for (const std::string& m : models) {
+      dmvr::RenderResult r =
+          dmvr::run_model(m, scene, volume, formats, terminal_progress(m), rtl);
+      stats[m] = stats_json(r.stats, m, args.config, scene);
+      images.emplace_back(m, std::move(r.image));
+    }
   }
   json pairs = json::array();
   std::printf("%-10s %-10s %10s %9s %9s %7s\n", "a", "b", "identical", "max_err", "psnr_db",
@@ -418,6 +484,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--config", render.config,
                          "fixed-point configuration (hdl/configs/NAME.json)");
   render_cmd->add_option("--stats", render.stats, "write frame statistics (JSON)");
+  render_cmd->add_option("--mesh", render.mesh,
+                         "displacement scenes: write the displaced mesh (PLY, world space)");
   add_rtl_options(render_cmd, render.rtl);
 
   CompareArgs compare;

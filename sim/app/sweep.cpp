@@ -423,6 +423,8 @@ int run_sweep(const SweepArgs& args) {
         throw Error("--set " + axes.back().key + ": the key is given twice");
   }
   const std::vector<Point> points = make_points(axes, args.scene);
+  if (!points.empty() && points.front().scene.surface)
+    throw Error(args.scene + ": sweep takes volume scenes only so far");
   check_writable_location(args.csv, "table");
   check_writable_location(args.markdown, "markdown table");
   check_writable_location(args.plot, "chart");

@@ -493,7 +493,8 @@ FloatCompare compare_with_float(const dmvr::Scene& scene, const dmvr::Volume& vo
 std::vector<fs::path> scene_files() {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(fs::path(DMVR_ASSETS) / "scenes"))
-    if (e.path().extension() == ".json") files.push_back(e.path());
+    if (e.path().extension() == ".json" && !dmvr::load_scene(e.path()).surface)
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }

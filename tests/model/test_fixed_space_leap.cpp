@@ -310,7 +310,8 @@ int whole_volume_log2(const Vec3i& dims) {
 TEST_P(SpaceLeap, FixedImagesUnchangedOnExampleScenes) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(fs::path(DMVR_ASSETS) / "scenes"))
-    if (e.path().extension() == ".json") files.push_back(e.path());
+    if (e.path().extension() == ".json" && !dmvr::load_scene(e.path()).surface)
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   uint64_t skipped_at_16 = 0;
   for (const fs::path& file : files) {

@@ -245,3 +245,59 @@ TEST(Scene, UnreadableFiles) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Scene, SurfaceBlock) {
+  const dmvr::Scene s = dmvr::parse_scene(
+      json::parse(R"({"surface": {"base": "plane", "divisions": 4, "map": {"synthetic": "step",
+                  "size": 8}, "scale": -0.5, "technique": "bump", "color": [1, 0, 0.5]},
+                  "shading": {"ambient": 0.3}})"),
+      "t.json");
+  ASSERT_TRUE(s.surface);
+  EXPECT_EQ(s.surface->base, dmvr::SurfaceBase::plane);
+  EXPECT_EQ(s.surface->divisions, 4);
+  EXPECT_EQ(s.surface->map_synthetic, "step");
+  EXPECT_EQ(s.surface->map_size, 8);
+  EXPECT_EQ(s.surface->scale, -0.5);
+  EXPECT_EQ(s.surface->technique, dmvr::DisplaceTechnique::bump);
+  EXPECT_EQ(s.surface->colour, glm::dvec3(1, 0, 0.5));
+  EXPECT_TRUE(s.shading.enabled);
+  EXPECT_THROW(dmvr::load_scene_volume(s), dmvr::Error);
+  const dmvr::Scene d = dmvr::parse_scene(json::parse(R"({"surface": {}})"), "t.json");
+  EXPECT_EQ(d.surface->base, dmvr::SurfaceBase::icosphere);
+  EXPECT_EQ(d.surface->technique, dmvr::DisplaceTechnique::scan);
+}
+
+TEST(Scene, SurfaceMistakesNameTheirKey) {
+  struct Mistake {
+    const char* doc;
+    std::vector<std::string> words;
+  };
+  const std::vector<Mistake> mistakes = {
+      {R"({"surface": {}, "volume": {"synthetic": "sphere"}})", {"exactly one", "surface"}},
+      {R"({"surface": {}, "transfer_function": {"points": [[0, 1, 1, 1, 1]]}})",
+       {"transfer_function", "volume key"}},
+      {R"({"surface": {}, "mode": "mip"})", {"mode", "volume key"}},
+      {R"({"surface": {"base": "torus"}})", {"surface.base", "torus"}},
+      {R"({"surface": {"level": 9}})", {"surface.level", "out of range"}},
+      {R"({"surface": {"divisions": 4}})", {"surface.divisions", "plane"}},
+      {R"({"surface": {"base": "plane", "level": 2}})", {"surface.level", "icosphere"}},
+      {R"({"surface": {"map": {"synthetic": "noise"}}})", {"surface.map.synthetic", "noise"}},
+      {R"({"surface": {"map": {"file": "no_such_map.png"}}})", {"surface.map.file", "no_such"}},
+      {R"({"surface": {"map": {}}})", {"surface.map", "exactly one"}},
+      {R"({"surface": {"map": {"synthetic": "waves", "size": 0}}})", {"surface.map.size"}},
+      {R"({"surface": {"scale": 11}})", {"surface.scale", "out of range"}},
+      {R"({"surface": {"technique": "tessellate"}})", {"surface.technique", "tessellate"}},
+      {R"({"surface": {"color": [2, 0, 0]}})", {"surface.color", "[0, 1]"}},
+      {R"({"surface": {"colour": [1, 0, 0]}})", {"surface.colour", "unknown key"}},
+  };
+  for (const Mistake& m : mistakes) {
+    SCOPED_TRACE(m.doc);
+    const std::string e = error_of(json::parse(m.doc));
+    ASSERT_FALSE(e.empty()) << "accepted";
+    for (const std::string& w : m.words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  }
+}
+
+}  // namespace

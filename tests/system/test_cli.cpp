@@ -63,7 +63,7 @@ TEST_F(Cli, RendersTheDefaultSceneWithStatistics) {
 TEST_F(Cli, RendersEveryExampleScene) {
   for (const auto& e : fs::directory_iterator(kScenes)) {
     const std::string name = e.path().stem().string();
-    if (name.rfind("volume_", 0) != 0) continue;
+    if (name.rfind("volume_", 0) != 0 && name.rfind("displace_", 0) != 0) continue;
     SCOPED_TRACE(name);
     const CommandResult r = run("render " + e.path().string() + " -o " + path(name + ".png"));
     ASSERT_EQ(r.status, 0) << r.output;
@@ -127,7 +127,9 @@ TEST_F(Cli, BadInputGivesOneClearErrorAndNoOutput) {
        "", {"transfer_function.points[0]"}},
       {"missing_volume_file", R"({"volume": {"file": "no_such.nhdr"}})", "", {"volume.file", "no_such.nhdr"}},
       {"not_json", R"({"volume": )", "", {"s.json", "JSON"}},
-      {"no_volume", R"({"camera": {}})", "", {"volume"}},
+      {"no_volume", R"({"camera": {}})", "", {"volume", "surface"}},
+      {"surface_and_volume_key", R"({"surface": {}, "sampling": {"step": 1}})", "",
+       {"sampling", "volume key"}},
       {"unknown_model", kSmallScene, "--model quantum", {"--model", "quantum"}},
       {"missing_dir", kSmallScene, "--stats /nonexistent/dir/s.json", {"/nonexistent/dir"}},
       {"unknown_config", kSmallScene, "--model fixed --config huge", {"'huge'", "narrow"}},
@@ -204,6 +206,71 @@ TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
   EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("out.png")));
   EXPECT_FALSE(fs::exists(path("stats.json")));
+}
+
+// A displacement scene renders with the float model to an image, a PLY mesh of the displaced
+// surface and statistics; the models and options that do not apply to it are refused by name,
+// with no output.
+TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
+  const std::string scene = write_scene("d.json", R"({
+    "surface": {"base": "icosphere", "level": 2, "map": {"synthetic": "waves", "size": 64},
+                "scale": 0.2},
+    "camera": {"width": 48, "height": 40, "orbit": {"distance": 4}},
+    "shading": {}})");
+  const CommandResult r = run("render " + scene + " -o " + path("d.png") + " --mesh " +
+                              path("d.ply") + " --stats " + path("d.json.stats"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const dmvr::Image im = dmvr::read_image(path("d.png"));
+  EXPECT_EQ(im.width, 48);
+  int lit = 0;
+  for (uint8_t v : im.rgb) lit += v > 8;
+  EXPECT_GT(lit, 48 * 40) << "the sphere should cover much of the image";
+  const auto stats = nlohmann::json::parse(std::ifstream(path("d.json.stats")));
+  EXPECT_EQ(stats["technique"], "scan");
+  EXPECT_EQ(stats["base_triangles"], 320);
+  EXPECT_GT(stats["emitted_triangles_per_base_triangle"].get<double>(), 2.0);
+  // The PLY header announces what the file then holds: 48 bytes per vertex, 13 per face.
+  std::ifstream ply(path("d.ply"), std::ios::binary);
+  std::string line, header;
+  long vertices = -1, faces = -1;
+  while (std::getline(ply, line) && line != "end_header") {
+    header += line + "\n";
+    std::sscanf(line.c_str(), "element vertex %ld", &vertices);
+    std::sscanf(line.c_str(), "element face %ld", &faces);
+  }
+  EXPECT_EQ(vertices, stats["vertices"].get<long>()) << header;
+  EXPECT_EQ(faces, stats["triangles"].get<long>()) << header;
+  const auto body =
+      static_cast<long>(fs::file_size(path("d.ply"))) - static_cast<long>(ply.tellg());
+  EXPECT_EQ(body, vertices * 48 + faces * 13);
+
+  for (const auto& [args, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"--model fixed", {"float model only", "'fixed'"}},
+           {"--model rtl", {"float model only", "'rtl'"}},
+           {"--memory sdram", {"need the rtl model"}}}) {
+    SCOPED_TRACE(args);
+    const CommandResult bad = run("render " + scene + " -o " + path("x.png") + " --mesh " +
+                                  path("x.ply") + " " + args);
+    EXPECT_EQ(bad.status, 1) << bad.output;
+    for (const std::string& w : words)
+      EXPECT_NE(bad.output.find(w), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(path("x.png")));
+    EXPECT_FALSE(fs::exists(path("x.ply")));
+  }
+  const CommandResult volume_mesh =
+      run("render " + write_scene("v.json", kSmallScene) + " -o " + path("x.png") + " --mesh " +
+          path("x.ply"));
+  EXPECT_EQ(volume_mesh.status, 1);
+  EXPECT_NE(volume_mesh.output.find("--mesh is for displacement scenes"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("x.png")));
+  // compare needs the one model against a reference; sweep refuses.
+  EXPECT_EQ(run("compare " + scene).status, 1);
+  const CommandResult cmp = run("compare " + scene + " --models float --reference " +
+                                path("d.png") + " --json " + path("c.json"));
+  ASSERT_EQ(cmp.status, 0) << cmp.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(path("c.json")))["pairs"][0]["identical_fraction"],
+            1.0);
+  EXPECT_EQ(run("sweep " + scene + " --set surface.scale=0.1,0.2").status, 1);
 }
 
 // `dmvr synth` refuses a bad unit, family or configuration before it starts Yosys: one error

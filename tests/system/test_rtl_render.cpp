@@ -57,10 +57,11 @@ std::string text_of(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
+// The volume scenes among the examples.
 std::vector<fs::path> example_scenes() {
   std::vector<fs::path> scenes;
   for (const auto& e : fs::directory_iterator(std::string(DMVR_ASSETS) + "/scenes"))
-    scenes.push_back(e.path());
+    if (!dmvr::load_scene(e.path()).surface) scenes.push_back(e.path());
   std::sort(scenes.begin(), scenes.end());
   return scenes;
 }

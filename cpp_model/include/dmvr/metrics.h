@@ -12,6 +12,8 @@ struct ImageDifference {
   int max_error = 0;                // largest channel difference, 0..255
   double psnr_db = std::numeric_limits<double>::infinity();  // peak 255; infinite if identical
   double ssim = 1.0;  // mean SSIM of the luma over 8x8 windows (Wang et al. 2004 constants)
+  // Pixels black (0, 0, 0: the background) in exactly one image: silhouettes that differ.
+  double coverage_difference = 0.0;
 };
 
 // Images of different sizes are a dmvr::Error.

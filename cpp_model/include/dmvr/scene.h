@@ -79,8 +79,28 @@ struct HardwareOptions {
   bool occupancy_zero = false;   // empty sub-cubes are those of zero voxels only
 };
 
+enum class SurfaceBase { icosphere, plane, teapot };
+// reference: the accuracy reference of both, a dense uniform tessellation (surface_render.h).
+enum class DisplaceTechnique { bump, scan, reference };
+
+// A displacement scene's surface (the `surface` block, docs/interfaces.md §12.1).
+struct SurfaceSpec {
+  SurfaceBase base = SurfaceBase::icosphere;
+  int level = 3;       // icosphere: times each triangle of the icosahedron is split into four
+  int divisions = 16;  // plane: squares per side; teapot: per side of each patch
+  std::filesystem::path patches;  // teapot: the Bézier patch file (resolved)
+  // The displacement map: an image file (resolved) or a synthetic map of map_size texels.
+  std::filesystem::path map_file;
+  std::string map_synthetic = "waves";
+  int map_size = 256;
+  double scale = 0.1;  // world units of displacement at d = 1; the base's radius is about 1
+  DisplaceTechnique technique = DisplaceTechnique::scan;
+  glm::dvec3 colour{0.85, 0.8, 0.75};
+};
+
 struct Scene {
   std::filesystem::path path;  // the scene file, for messages
+  std::optional<SurfaceSpec> surface;  // a displacement scene; otherwise a volume scene
   VolumeSource volume;
   CameraSpec camera;
   std::vector<TransferPoint> transfer_function;  // empty: ramp over the stored range

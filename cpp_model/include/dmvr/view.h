@@ -39,6 +39,8 @@ struct View {
 };
 
 View make_view(const CameraSpec& camera, const Volume& volume);
+// The same around any bounding sphere (a displacement scene's surface).
+View make_view(const CameraSpec& camera, const glm::dvec3& centre, double radius);
 
 // World extent and bounding sphere of the box [0, (n-1)·s].
 glm::dvec3 box_extent(const Volume& volume);
