@@ -33,20 +33,21 @@ struct Sample {
   double sx, sy;
   double z;       // the base point's depth, z/w
   double q;       // 1/w of the base point
-  double uq, vq;  // texture coordinates over w
+  double uq, vq;  // texture coordinates over w (interpolated on the screen: themselves)
   glm::dvec4 qq;  // the maximal point's clip coordinates over the base point's w
-  double u, v;    // uq/q and vq/q, for the sampler and for unwrapping
+  double u, v;    // the texture coordinates, for the sampler and for unwrapping
 
   auto key() const { return std::tie(sy, sx, z, q, uq, vq, qq.x, qq.y, qq.z, qq.w); }
 };
 
 bool canonical_before(const Sample& a, const Sample& b) { return a.key() < b.key(); }
 
-Sample lerp(const Sample& a, Sample b, double t, bool wrap_u) {
+// `perspective`: u = uq / q, else u = uq.
+Sample lerp(const Sample& a, Sample b, double t, bool wrap_u, bool perspective) {
   if (wrap_u) {
     const double u = b.u;
     unwrap_towards(a.u, b.u);
-    b.uq += (b.u - u) * b.q;
+    b.uq += (b.u - u) * (perspective ? b.q : 1.0);
   }
   Sample r;
   r.sx = a.sx + t * (b.sx - a.sx);
@@ -56,16 +57,18 @@ Sample lerp(const Sample& a, Sample b, double t, bool wrap_u) {
   r.uq = a.uq + t * (b.uq - a.uq);
   r.vq = a.vq + t * (b.vq - a.vq);
   r.qq = a.qq + t * (b.qq - a.qq);
-  r.u = r.uq / r.q;
-  r.v = r.vq / r.q;
+  r.u = perspective ? r.uq / r.q : r.uq;
+  r.v = perspective ? r.vq / r.q : r.vq;
   return r;
 }
 
 class Scanner {
  public:
-  Scanner(const DisplacementMap& map, double scale, const ClipCamera& camera, DisplacedMesh& out,
-          ScanStats& stats)
-      : map_(map), scale_(scale), camera_(camera), out_(out), stats_(stats) {}
+  Scanner(const DisplacementMap& map, double scale, const ClipCamera& camera,
+          TextureInterpolation texture_interpolation, DisplacedMesh& out, ScanStats& stats)
+      : map_(map), scale_(scale), camera_(camera),
+        perspective_(texture_interpolation == TextureInterpolation::perspective), out_(out),
+        stats_(stats) {}
 
   // Near-plane clipping: new vertices on an edge come from the edge alone.
   void triangle(const std::array<WorldVertex, 3>& v) {
@@ -119,8 +122,8 @@ class Scanner {
     s.z = pc.z * s.q;
     s.u = v.uv.x;
     s.v = v.uv.y;
-    s.uq = s.u * s.q;
-    s.vq = s.v * s.q;
+    s.uq = perspective_ ? s.u * s.q : s.u;
+    s.vq = perspective_ ? s.v * s.q : s.v;
     s.qq = qc * s.q;
     return s;
   }
@@ -137,7 +140,7 @@ class Scanner {
   std::vector<EdgePoint> edge_points(Sample a, Sample b) const {
     if (canonical_before(b, a)) std::swap(a, b);
     std::vector<EdgePoint> points;
-    const auto at = [&](double t) { return lerp(a, b, t, map_.wrap_u); };
+    const auto at = [&](double t) { return lerp(a, b, t, map_.wrap_u, perspective_); };
     if (a.sy != b.sy) {
       const double first = std::max(std::floor(a.sy - 0.5) + 1.0, 0.0);
       const double last = std::min(std::ceil(b.sy - 0.5) - 1.0, camera_.height - 1.0);
@@ -199,7 +202,8 @@ class Scanner {
     const double last = std::clamp(std::ceil(right.sx - 0.5) - 1.0, -1.0, camera_.width - 1.0);
     for (double i = first; i <= last; i += 1.0) {
       const double x = i + 0.5;
-      Sample s = lerp(left, right, (x - left.sx) / (right.sx - left.sx), map_.wrap_u);
+      Sample s =
+          lerp(left, right, (x - left.sx) / (right.sx - left.sx), map_.wrap_u, perspective_);
       s.sx = x;
       s.sy = y;
       points.push_back({emit(s), x});
@@ -307,6 +311,7 @@ class Scanner {
   const DisplacementMap& map_;
   double scale_;
   const ClipCamera& camera_;
+  bool perspective_;  // texture coordinates over w, else linear on the screen
   DisplacedMesh& out_;
   ScanStats& stats_;
   bool flip_ = false;
@@ -316,10 +321,11 @@ class Scanner {
 }  // namespace
 
 DisplacedMesh scan_displace(const TriangleMesh& base, const DisplacementMap& map, double scale,
-                            const ClipCamera& camera, ScanStats* stats) {
+                            const ClipCamera& camera, ScanStats* stats,
+                            TextureInterpolation texture_interpolation) {
   DisplacedMesh out;
   ScanStats local;
-  Scanner scanner(map, scale, camera, out, stats ? *stats : local);
+  Scanner scanner(map, scale, camera, texture_interpolation, out, stats ? *stats : local);
   for (const auto& t : base.triangles) {
     std::array<WorldVertex, 3> v;
     for (int k = 0; k < 3; ++k) v[k] = {base.positions[t[k]], base.normals[t[k]], base.uv[t[k]]};

@@ -334,6 +334,9 @@ void read_surface(ObjectReader r, SurfaceSpec& s, const std::filesystem::path& s
   r.choice("technique", s.technique,
            {{"scan", DisplaceTechnique::scan}, {"bump", DisplaceTechnique::bump},
             {"reference", DisplaceTechnique::reference}});
+  r.choice("texture_interpolation", s.texture_interpolation,
+           {{"perspective", TextureInterpolation::perspective},
+            {"screen", TextureInterpolation::screen}});
   if (auto c = r.vec3("color")) {
     for (int k = 0; k < 3; ++k)
       if ((*c)[k] < 0.0 || (*c)[k] > 1.0)

@@ -82,7 +82,7 @@ TriangleMesh reference_surface(const TriangleMesh& base, const DisplacementMap& 
     const double longest = std::max({glm::length(screen[1] - screen[0]),
                                      glm::length(screen[2] - screen[1]),
                                      glm::length(screen[0] - screen[2])});
-    const int steps = static_cast<int>(std::clamp(std::ceil(2.0 * longest), 1.0, 512.0));
+    const int steps = static_cast<int>(std::clamp(std::ceil(2.0 * longest), 1.0, 2048.0));
     const auto first = static_cast<std::uint32_t>(out.positions.size());
     // Vertex (i, j), i + j <= steps, at barycentric ((steps - i - j), i, j) / steps.
     const auto index = [&](int i, int j) {
@@ -108,13 +108,23 @@ TriangleMesh reference_surface(const TriangleMesh& base, const DisplacementMap& 
   return out;
 }
 
+SurfaceInputs load_surface(const Scene& scene) {
+  SurfaceInputs in;
+  in.map = load_surface_map(*scene.surface);
+  in.base = make_base_surface(*scene.surface, in.map);
+  in.view = make_surface_view(scene, in.base);
+  in.camera = make_clip_camera(in.view);
+  return in;
+}
+
 SurfaceResult render_surface(const Scene& scene) {
+  return render_surface(scene, load_surface(scene));
+}
+
+SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs) {
   const auto start = std::chrono::steady_clock::now();
   const SurfaceSpec& surface = *scene.surface;
-  const DisplacementMap map = load_surface_map(surface);
-  const TriangleMesh base = make_base_surface(surface, map);
-  const View view = make_surface_view(scene, base);
-  const ClipCamera camera = make_clip_camera(view);
+  const auto& [map, base, view, camera] = inputs;
   RasterOptions raster;
   raster.shading = scene.shading;
   raster.colour = surface.colour;
@@ -129,7 +139,8 @@ SurfaceResult render_surface(const Scene& scene) {
   } else if (surface.technique == DisplaceTechnique::reference) {
     r.mesh = reference_surface(base, map, surface.scale, camera);
   } else {
-    const DisplacedMesh displaced = scan_displace(base, map, surface.scale, camera, &r.scan);
+    const DisplacedMesh displaced = scan_displace(base, map, surface.scale, camera, &r.scan,
+                                                  surface.texture_interpolation);
     r.mesh.positions = world_positions(displaced, camera);
     r.mesh.triangles = displaced.triangles;
     r.mesh.normals = vertex_normals(r.mesh.positions, r.mesh.triangles);

@@ -1,5 +1,5 @@
 // Model throughput at the example scenes' 256x256, one thread and two (the fixed model also with
-// space leaping over sub-cubes of 16, 8, 4 and 2):
+// space leaping over sub-cubes of 16, 8, 4 and 2), and the displacement scenes' float pass:
 //   build/bin/dmvr_bench_render [--benchmark_filter=fixed]
 // Wall time per frame and samples per second (counter "samples_per_s"; per core = divided by
 // the thread count given as the benchmark's argument).
@@ -13,6 +13,7 @@
 #include "dmvr/formats.h"
 #include "dmvr/scene.h"
 #include "dmvr/scene_volume.h"
+#include "dmvr/surface_render.h"
 
 namespace {
 
@@ -75,6 +76,28 @@ DMVR_BENCH_LEAP(neghip_persp_2, "volume_neghip_persp.json", 2)
 DMVR_BENCH(fixed_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(float_model, default, "default.json")
 DMVR_BENCH(fixed_model, default, "default.json")
+
+// Scan displacement and the second pass (float), the map and base loaded once; the counter
+// "triangles_per_s" counts the displaced mesh's triangles.
+void displacement(benchmark::State& state, const std::string& name) {
+  const dmvr::Scene scene = scene_named(name);
+  const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
+  std::uint64_t triangles = 0;
+  for (auto _ : state) {
+    const dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs);
+    triangles += r.mesh.triangles.size();
+    benchmark::DoNotOptimize(r.image.rgb.data());
+  }
+  state.counters["triangles_per_s"] =
+      benchmark::Counter(static_cast<double>(triangles), benchmark::Counter::kIsRate);
+}
+#define DMVR_BENCH_DISPLACE(label, file)                                                \
+  BENCHMARK_CAPTURE(displacement, label, std::string(file))                             \
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
+DMVR_BENCH_DISPLACE(sphere, "displace_sphere.json")
+DMVR_BENCH_DISPLACE(sphere_bump, "displace_sphere_bump.json")
+DMVR_BENCH_DISPLACE(helens, "displace_helens.json")
+DMVR_BENCH_DISPLACE(teapot, "displace_teapot.json")
 
 }  // namespace
 

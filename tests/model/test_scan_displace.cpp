@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <utility>
@@ -12,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "dmvr/displacement_map.h"
+#include "dmvr/error.h"
 #include "dmvr/mesh.h"
 #include "dmvr/metrics.h"
 #include "dmvr/scan_displace.h"
@@ -81,16 +84,25 @@ TEST(ScanDisplace, ClosedSurfaceStaysClosed) {
     SCOPED_TRACE(std::to_string(v.azimuth) + "/" + std::to_string(v.elevation));
     const dmvr::ClipCamera cam =
         orbit_camera(v.azimuth, v.elevation, v.distance, v.width, v.height, v.projection, 1.2);
-    dmvr::ScanStats stats;
-    const dmvr::DisplacedMesh m = dmvr::scan_displace(sphere, map, 0.2, cam, &stats);
-    EXPECT_EQ(stats.base_triangles, sphere.triangles.size());
-    EXPECT_EQ(stats.clipped_triangles + stats.culled_triangles, 0u);
-    EXPECT_GT(m.triangles.size(), 4 * sphere.triangles.size()) << "hardly displaced";
-    EXPECT_EQ(open_edges(m), 0);
-    // Euler characteristic of a sphere: V - E + F = 2.
-    const long e = static_cast<long>(directed_edges(m).size()) / 2;
-    EXPECT_EQ(static_cast<long>(m.points.size()) - e + static_cast<long>(m.triangles.size()), 2);
-    for (const glm::dvec4& p : m.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z + p.w));
+    std::vector<dmvr::DisplacedMesh> meshes;
+    for (const auto interpolation :
+         {dmvr::TextureInterpolation::perspective, dmvr::TextureInterpolation::screen}) {
+      dmvr::ScanStats stats;
+      const dmvr::DisplacedMesh m =
+          dmvr::scan_displace(sphere, map, 0.2, cam, &stats, interpolation);
+      EXPECT_EQ(stats.base_triangles, sphere.triangles.size());
+      EXPECT_EQ(stats.clipped_triangles + stats.culled_triangles, 0u);
+      EXPECT_GT(m.triangles.size(), 4 * sphere.triangles.size()) << "hardly displaced";
+      EXPECT_EQ(open_edges(m), 0);
+      // Euler characteristic of a sphere: V - E + F = 2.
+      const long e = static_cast<long>(directed_edges(m).size()) / 2;
+      EXPECT_EQ(static_cast<long>(m.points.size()) - e + static_cast<long>(m.triangles.size()), 2);
+      for (const glm::dvec4& p : m.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z + p.w));
+      meshes.push_back(m);
+    }
+    // Screen-space texture coordinates are exact in parallel projection (w = 1) only.
+    const bool same = meshes[0].points == meshes[1].points;
+    EXPECT_EQ(same, v.projection == dmvr::Projection::parallel);
   }
 }
 
@@ -323,6 +335,39 @@ TEST(ScanDisplace, TeapotPatchesMeetWithoutCracks) {
         << world[e.first].z;
   }
   EXPECT_GT(displaced_open, 0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(BezierPatches, BadFilesGiveOneErrorNamingFileAndLine) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "dmvr_bad_patches.txt";
+  struct Case {
+    const char* text;
+    const char* words;
+  };
+  for (const Case& c : {Case{"vertices 1\n0 0\n", ":2: expected three numbers"},
+                        Case{"vertices 1\n0 0 0\npatches 1\n0 0 0\n", ":4: expected 16 indices"},
+                        Case{"vertices 1\n0 0 0\npatches 1\n0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1\n",
+                             ":4: expected 16 indices of the 1 vertices"},
+                        Case{"vertices 1\n0 0 0\npatches 2\n0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n",
+                             "expected 2 patches, found 1"},
+                        Case{"vertices 0\n", ":1: expected a count"},
+                        Case{"vertices 1\n0 0 0\n1 1 1\n", ":3: unexpected line"}}) {
+    SCOPED_TRACE(c.text);
+    std::ofstream(file) << c.text;
+    try {
+      dmvr::load_bezier_patches(file, 2);
+      ADD_FAILURE() << "accepted";
+    } catch (const dmvr::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(file);
+  EXPECT_THROW(dmvr::load_bezier_patches("/nonexistent/patches.txt", 2), dmvr::Error);
 }
 
 }  // namespace

@@ -289,6 +289,8 @@ TEST(Scene, SurfaceMistakesNameTheirKey) {
       {R"({"surface": {"map": {"synthetic": "waves", "size": 0}}})", {"surface.map.size"}},
       {R"({"surface": {"scale": 11}})", {"surface.scale", "out of range"}},
       {R"({"surface": {"technique": "tessellate"}})", {"surface.technique", "tessellate"}},
+      {R"({"surface": {"texture_interpolation": "affine"}})",
+       {"surface.texture_interpolation", "affine"}},
       {R"({"surface": {"color": [2, 0, 0]}})", {"surface.color", "[0, 1]"}},
       {R"({"surface": {"colour": [1, 0, 0]}})", {"surface.colour", "unknown key"}},
   };

@@ -16,6 +16,7 @@
 
 #include "dmvr/displacement_map.h"
 #include "dmvr/mesh.h"
+#include "dmvr/scene.h"
 
 namespace dmvr {
 
@@ -46,8 +47,10 @@ struct ScanStats {
   std::uint64_t emitted_triangles = 0;  // in the displaced mesh
 };
 
-DisplacedMesh scan_displace(const TriangleMesh& base, const DisplacementMap& map, double scale,
-                            const ClipCamera& camera, ScanStats* stats = nullptr);
+DisplacedMesh scan_displace(
+    const TriangleMesh& base, const DisplacementMap& map, double scale, const ClipCamera& camera,
+    ScanStats* stats = nullptr,
+    TextureInterpolation texture_interpolation = TextureInterpolation::perspective);
 
 // World positions of a displaced mesh's points (clip_from_world inverted), for the second pass.
 std::vector<glm::dvec3> world_positions(const DisplacedMesh& mesh, const ClipCamera& camera);

@@ -80,6 +80,9 @@ struct HardwareOptions {
 };
 
 enum class SurfaceBase { icosphere, plane, teapot };
+// How the scan unit interpolates texture coordinates: perspective-correct (a division per
+// point) or linearly in screen space (the approximation that saves the division).
+enum class TextureInterpolation { perspective, screen };
 // reference: the accuracy reference of both, a dense uniform tessellation (surface_render.h).
 enum class DisplaceTechnique { bump, scan, reference };
 
@@ -95,6 +98,7 @@ struct SurfaceSpec {
   int map_size = 256;
   double scale = 0.1;  // world units of displacement at d = 1; the base's radius is about 1
   DisplaceTechnique technique = DisplaceTechnique::scan;
+  TextureInterpolation texture_interpolation = TextureInterpolation::perspective;
   glm::dvec3 colour{0.85, 0.8, 0.75};
 };
 

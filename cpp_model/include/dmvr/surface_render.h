@@ -22,20 +22,30 @@ ClipCamera make_clip_camera(const View& view);
 View make_surface_view(const Scene& scene, const TriangleMesh& base);
 
 // The accuracy reference of a displaced surface: each base triangle split uniformly into n²
-// with n twice its longest screen edge in pixels (1..512), every vertex at P + d·scale·N of its
+// with n twice its longest screen edge in pixels (1..2048), every vertex at P + d·scale·N of its
 // own barycentric point (N interpolated, not renormalised: the surface scan displacement
 // samples), normals from the tessellation. Triangles wholly nearer than the near plane are
 // left out.
 TriangleMesh reference_surface(const TriangleMesh& base, const DisplacementMap& map,
                                double scale, const ClipCamera& camera);
 
+// What a frame reads, loaded once: the map, the base surface and the camera.
+struct SurfaceInputs {
+  DisplacementMap map;
+  TriangleMesh base;
+  View view;
+  ClipCamera camera;
+};
+SurfaceInputs load_surface(const Scene& scene);
+
 struct SurfaceResult {
   Image image;
   TriangleMesh mesh;  // world space: the displaced mesh, or the base for bump mapping
-  ScanStats scan;     // zero for bump mapping
-  double wall_seconds = 0.0;
+  ScanStats scan;     // zero unless scan
+  double wall_seconds = 0.0;  // the frame: scan (or tessellation) and rasteriser, not loading
 };
 
-SurfaceResult render_surface(const Scene& scene);
+SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs);
+SurfaceResult render_surface(const Scene& scene);  // loads, then renders
 
 }  // namespace dmvr
