@@ -167,11 +167,17 @@ class Scanner {
     return points;
   }
 
-  // The sampler and the displacer, then the emitter's point index.
-  std::uint32_t emit(const Sample& s) {
+  // The sampler and the displacer, then the emitter's point index. Vertices and edge points
+  // are shared with the neighbouring triangles and joined when bit-identical; a span point
+  // lies strictly inside its triangle and is its own.
+  std::uint32_t emit(const Sample& s, bool shared = true) {
     const glm::dvec4 base{2.0 * s.sx / camera_.width - 1.0, 1.0 - 2.0 * s.sy / camera_.height,
                           s.z, 1.0};
     const glm::dvec4 d = base + map_.sample(s.u, s.v) * (s.qq - base);
+    if (!shared) {
+      out_.points.push_back(d);
+      return static_cast<std::uint32_t>(out_.points.size() - 1);
+    }
     const std::array<std::uint64_t, 4> bits{std::bit_cast<std::uint64_t>(d.x),
                                             std::bit_cast<std::uint64_t>(d.y),
                                             std::bit_cast<std::uint64_t>(d.z),
@@ -206,7 +212,7 @@ class Scanner {
           lerp(left, right, (x - left.sx) / (right.sx - left.sx), map_.wrap_u, perspective_);
       s.sx = x;
       s.sy = y;
-      points.push_back({emit(s), x});
+      points.push_back({emit(s, false), x});
     }
     points.push_back({emit(right), right.sx});
     return points;
