@@ -81,10 +81,17 @@ const std::vector<std::string>& synthetic_displacement_map_names() {
   return names;
 }
 
+std::string synthetic_displacement_map_choices() {
+  std::string list;
+  for (const std::string& n : synthetic_displacement_map_names())
+    list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 DisplacementMap synthetic_displacement_map(const std::string& name, int size) {
   const auto& names = synthetic_displacement_map_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
-    throw Error("'" + name + "' is not one of waves, bumps, step, text, constant");
+    throw Error("'" + name + "' is not one of " + synthetic_displacement_map_choices());
   DisplacementMap m;
   m.width = m.height = size;
   m.wrap_u = name == "waves";

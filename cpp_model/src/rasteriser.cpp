@@ -57,10 +57,7 @@ class Raster {
   void triangle(std::array<ClipVertex, 3> v) {
     if (options_.bump_map && options_.bump_map->wrap_u) {
       // Texture coordinates of one triangle take the short way round the seam.
-      for (int k = 1; k < 3; ++k) {
-        if (v[k].uv.x - v[0].uv.x > 0.5) v[k].uv.x -= 1.0;
-        if (v[k].uv.x - v[0].uv.x < -0.5) v[k].uv.x += 1.0;
-      }
+      for (int k = 1; k < 3; ++k) v[k].uv.x = unwrapped_u(v[0].uv.x, v[k].uv.x);
     }
     tangents_ = options_.bump_map ? tangents(v) : std::pair{glm::dvec3(0.0), glm::dvec3(0.0)};
     const std::vector<ClipVertex> polygon = clip_near(v);
@@ -76,8 +73,7 @@ class Raster {
     std::array<double, 3> z, inv_w;
     for (int k = 0; k < 3; ++k) {
       inv_w[k] = 1.0 / v[k].clip.w;
-      s[k] = {(v[k].clip.x * inv_w[k] + 1.0) * 0.5 * camera_.width,
-              (1.0 - v[k].clip.y * inv_w[k]) * 0.5 * camera_.height};
+      s[k] = camera_.screen(v[k].clip);
       z[k] = v[k].clip.z * inv_w[k];
     }
     const auto edge = [](const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& p) {

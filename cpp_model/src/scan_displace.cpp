@@ -22,12 +22,6 @@ struct WorldVertex {
   glm::dvec2 uv;
 };
 
-// Brings b's u within half a period of a's, so a lerp between them takes the short way round.
-void unwrap_towards(double a_u, double& b_u) {
-  if (b_u - a_u > 0.5) b_u -= 1.0;
-  if (b_u - a_u < -0.5) b_u += 1.0;
-}
-
 // A point of the scan: its screen position and the attributes that are linear in screen space.
 struct Sample {
   double sx, sy;
@@ -46,7 +40,7 @@ bool canonical_before(const Sample& a, const Sample& b) { return a.key() < b.key
 Sample lerp(const Sample& a, Sample b, double t, bool wrap_u, bool perspective) {
   if (wrap_u) {
     const double u = b.u;
-    unwrap_towards(a.u, b.u);
+    b.u = unwrapped_u(a.u, b.u);
     b.uq += (b.u - u) * (perspective ? b.q : 1.0);
   }
   Sample r;
@@ -106,7 +100,7 @@ class Scanner {
       std::swap(wa, wb);
     }
     const double t = (wa - camera_.near_w) / (wa - wb);
-    if (map_.wrap_u) unwrap_towards(a.uv.x, b.uv.x);
+    if (map_.wrap_u) b.uv.x = unwrapped_u(a.uv.x, b.uv.x);
     WorldVertex r{a.p + t * (b.p - a.p), a.n + t * (b.n - a.n), a.uv + t * (b.uv - a.uv)};
     r.uv.x -= std::floor(r.uv.x);
     return r;
@@ -117,8 +111,9 @@ class Scanner {
     const glm::dvec4 qc = camera_.clip_from_world * glm::dvec4(v.p + scale_ * v.n, 1.0);
     Sample s;
     s.q = 1.0 / pc.w;
-    s.sx = (pc.x * s.q + 1.0) * 0.5 * camera_.width;
-    s.sy = (1.0 - pc.y * s.q) * 0.5 * camera_.height;
+    const glm::dvec2 screen = camera_.screen(pc);
+    s.sx = screen.x;
+    s.sy = screen.y;
     s.z = pc.z * s.q;
     s.u = v.uv.x;
     s.v = v.uv.y;

@@ -323,8 +323,8 @@ void read_surface(ObjectReader r, SurfaceSpec& s, const std::filesystem::path& s
     } else {
       const auto& names = synthetic_displacement_map_names();
       if (std::find(names.begin(), names.end(), *synthetic) == names.end())
-        m.fail_at(m.key_path("synthetic"), "'" + *synthetic + "' is not one of waves, bumps, "
-                                           "step, text, constant");
+        m.fail_at(m.key_path("synthetic"),
+                  "'" + *synthetic + "' is not one of " + synthetic_displacement_map_choices());
       s.map_synthetic = *synthetic;
       m.integer("size", s.map_size, 1, 4096);
     }

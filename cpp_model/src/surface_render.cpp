@@ -71,12 +71,8 @@ TriangleMesh reference_surface(const TriangleMesh& base, const DisplacementMap& 
       uv[k] = base.uv[t[k]];
       const glm::dvec4 c = camera.clip_from_world * glm::dvec4(p[k], 1.0);
       in_front = in_front || c.w >= camera.near_w;
-      const double w = std::max(c.w, camera.near_w > 0.0 ? camera.near_w : 1e-9);
-      screen[k] = {c.x / w * 0.5 * camera.width, c.y / w * 0.5 * camera.height};
-      if (map.wrap_u && k > 0) {
-        if (uv[k].x - uv[0].x > 0.5) uv[k].x -= 1.0;
-        if (uv[k].x - uv[0].x < -0.5) uv[k].x += 1.0;
-      }
+      screen[k] = camera.screen({c.x, c.y, c.z, std::max(c.w, std::max(camera.near_w, 1e-9))});
+      if (map.wrap_u && k > 0) uv[k].x = unwrapped_u(uv[0].x, uv[k].x);
     }
     if (!in_front) continue;
     const double longest = std::max({glm::length(screen[1] - screen[0]),

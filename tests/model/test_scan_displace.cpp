@@ -60,10 +60,7 @@ dmvr::ClipCamera orbit_camera(double azimuth, double elevation, double distance,
 // clockwise on the screen, so a ccw base seen from the front gives negative areas here).
 double screen_area2(const glm::dvec4& a, const glm::dvec4& b, const glm::dvec4& c,
                     const dmvr::ClipCamera& cam) {
-  const auto s = [&](const glm::dvec4& p) {
-    return glm::dvec2{(p.x / p.w + 1.0) * 0.5 * cam.width, (1.0 - p.y / p.w) * 0.5 * cam.height};
-  };
-  const glm::dvec2 p = s(a), q = s(b), r = s(c);
+  const glm::dvec2 p = cam.screen(a), q = cam.screen(b), r = cam.screen(c);
   return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
 }
 

@@ -27,6 +27,14 @@ struct DisplacementMap {
   glm::dvec2 gradient(double u, double v) const;
 };
 
+// u brought within half a period of `reference`, so that an interpolation between the two takes
+// the short way round a wrapping map (lookups wrap, so the value is the same texture point).
+inline double unwrapped_u(double reference, double u) {
+  if (u - reference > 0.5) return u - 1.0;
+  if (u - reference < -0.5) return u + 1.0;
+  return u;
+}
+
 // Any image OpenImageIO reads; the first channel, scaled from its type's range to 16 bits.
 DisplacementMap load_displacement_map(const std::filesystem::path& file);
 
@@ -39,5 +47,6 @@ DisplacementMap load_displacement_map(const std::filesystem::path& file);
 //   constant: 1 everywhere (maximal displacement)
 DisplacementMap synthetic_displacement_map(const std::string& name, int size);
 const std::vector<std::string>& synthetic_displacement_map_names();
+std::string synthetic_displacement_map_choices();  // "waves, bumps, ..." for messages
 
 }  // namespace dmvr

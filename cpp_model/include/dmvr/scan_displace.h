@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 #include "dmvr/displacement_map.h"
@@ -28,6 +29,11 @@ struct ClipCamera {
   // Base points with clip w below this lie in front of the near plane and are clipped away
   // before the scan (perspective); parallel projections have w = 1.
   double near_w = 0.0;
+
+  glm::dvec2 screen(const glm::dvec4& clip) const {
+    const double q = 1.0 / clip.w;
+    return {(clip.x * q + 1.0) * 0.5 * width, (1.0 - clip.y * q) * 0.5 * height};
+  }
 };
 
 // Points are homogeneous clip coordinates, each the displaced point's times 1/w of its base
