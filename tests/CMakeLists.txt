@@ -9,6 +9,7 @@ gtest_discover_tests(dmvr_model_tests NO_PRETTY_VALUES PROPERTIES TIMEOUT 300 LA
   ENVIRONMENT "DMVR_DATA=${DMVR_SHARED_DATA}")
 
 add_subdirectory(unit)
+add_subdirectory(unit/displace)
 add_subdirectory(unit/fixed)
 add_subdirectory(unit/mem)
 add_subdirectory(unit/raycast)

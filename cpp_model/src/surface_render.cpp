@@ -113,11 +113,11 @@ SurfaceInputs load_surface(const Scene& scene) {
   return in;
 }
 
-SurfaceResult render_surface(const Scene& scene) {
-  return render_surface(scene, load_surface(scene));
+SurfaceResult render_surface(const Scene& scene, ScanModel model) {
+  return render_surface(scene, load_surface(scene), model);
 }
 
-SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs) {
+SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs, ScanModel model) {
   const auto start = std::chrono::steady_clock::now();
   const SurfaceSpec& surface = *scene.surface;
   const auto& [map, base, view, camera] = inputs;
@@ -135,8 +135,12 @@ SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs) {
   } else if (surface.technique == DisplaceTechnique::reference) {
     r.mesh = reference_surface(base, map, surface.scale, camera);
   } else {
-    const DisplacedMesh displaced = scan_displace(base, map, surface.scale, camera, &r.scan,
-                                                  surface.texture_interpolation);
+    const DisplacedMesh displaced =
+        model == ScanModel::fixed
+            ? to_double(scan_displace_fixed(base, map, surface.scale, camera, &r.scan,
+                                            surface.texture_interpolation))
+            : scan_displace(base, map, surface.scale, camera, &r.scan,
+                            surface.texture_interpolation);
     r.mesh.positions = world_positions(displaced, camera);
     r.mesh.triangles = displaced.triangles;
     r.mesh.normals = vertex_normals(r.mesh.positions, r.mesh.triangles);

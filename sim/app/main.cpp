@@ -341,12 +341,26 @@ json difference_json(const std::string& a, const std::string& b, const dmvr::Ima
           {"coverage_difference", d.coverage_difference}};
 }
 
-// Displacement scenes have the float model only so far.
-void check_surface_models(const dmvr::Scene& scene, const std::vector<std::string>& models) {
-  for (const std::string& m : models)
-    if (m != "float")
-      throw dmvr::Error(scene.path.string() + ": a displacement scene has the float model only "
-                        "so far, not '" + m + "' (use --model float)");
+// The scan unit's models: float and fixed (the rtl unit does not exist yet).
+dmvr::ScanModel surface_model(const dmvr::Scene& scene, const std::string& model,
+                              const std::string& config) {
+  if (config != "default")
+    throw dmvr::Error("--config " + config + " selects volume formats; the displacement unit of " +
+                      scene.path.string() + " has one set (docs/interfaces.md §12.5)");
+  if (model == "float") return dmvr::ScanModel::floating;
+  if (model == "fixed") return dmvr::ScanModel::fixed;
+  throw dmvr::Error(scene.path.string() + ": a displacement scene has the float and fixed models "
+                    "so far, not '" + model + "' (use --model float or fixed)");
+}
+
+// Clamped vertex values change the mesh where they occur: said on stderr, not only in --stats.
+void warn_of_saturation(const dmvr::SurfaceResult& r, const dmvr::Scene& scene) {
+  if (r.scan.saturated_values > 0)
+    std::fprintf(stderr,
+                 "dmvr: warning: %s: %llu vertex values clamped to the fixed unit's formats "
+                 "(docs/interfaces.md §12.5)\n",
+                 scene.path.string().c_str(),
+                 static_cast<unsigned long long>(r.scan.saturated_values));
 }
 
 std::string technique_name(dmvr::DisplaceTechnique t) {
@@ -358,9 +372,10 @@ std::string technique_name(dmvr::DisplaceTechnique t) {
   return "";
 }
 
-json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene) {
+json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene,
+                        const std::string& model) {
   const dmvr::ScanStats& s = r.scan;
-  json j = {{"model", "float"},
+  json j = {{"model", model},
             {"scene", scene.path.string()},
             {"width", scene.camera.width},
             {"height", scene.camera.height},
@@ -374,6 +389,7 @@ json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene) 
     j["culled_triangles"] = s.culled_triangles;
     j["scanned_triangles"] = s.scanned_triangles;
     j["rows"] = s.rows;
+    if (model == "fixed") j["saturated_values"] = s.saturated_values;
     j["emitted_triangles_per_base_triangle"] =
         s.base_triangles ? static_cast<double>(s.emitted_triangles) / s.base_triangles : 0.0;
   }
@@ -394,12 +410,13 @@ int run_render(const RenderArgs& args) {
     throw dmvr::Error("--mesh is for displacement scenes; " + args.scene + " is a volume scene");
   if (!args.mesh.empty()) check_writable_location(args.mesh, "mesh");
   if (scene.surface) {
-    check_surface_models(scene, {args.model});
+    const dmvr::ScanModel model = surface_model(scene, args.model, args.config);
     rtl_options(args.rtl, args.config, false);  // refuses RTL options
-    const dmvr::SurfaceResult r = dmvr::render_surface(scene);
+    const dmvr::SurfaceResult r = dmvr::render_surface(scene, model);
+    warn_of_saturation(r, scene);
     dmvr::write_png(r.image, args.output);
     if (!args.mesh.empty()) dmvr::write_ply(r.mesh, args.mesh);
-    if (!args.stats.empty()) write_json(surface_stats_json(r, scene), args.stats);
+    if (!args.stats.empty()) write_json(surface_stats_json(r, scene, args.model), args.stats);
     return 0;
   }
   const dmvr::rpu::RtlOptions rtl = rtl_options(args.rtl, args.config, args.model == "rtl");
@@ -422,12 +439,13 @@ int run_compare(const CompareArgs& args) {
   const dmvr::Formats formats = dmvr::load_formats(dmvr::config_file(args.config));
   const dmvr::Scene scene = dmvr::load_scene(args.scene);
   if (!args.json_out.empty()) check_writable_location(args.json_out, "comparison");
-  const std::vector<std::string> models =
+  std::vector<std::string> models =
       args.models.empty() ? dmvr::default_compare_models() : args.models;
   if (scene.surface) {
-    check_surface_models(scene, models);
-    if (args.reference.empty())
-      throw dmvr::Error(args.scene + ": with the float model alone, compare needs --reference");
+    if (args.models.empty()) models = {"float", "fixed"};
+    for (const std::string& m : models) surface_model(scene, m, args.config);
+    if (models.size() < 2 && args.reference.empty())
+      throw dmvr::Error(args.scene + ": with one model, compare needs --reference");
   }
   const dmvr::rpu::RtlOptions rtl = rtl_options(
       args.rtl, args.config, std::find(models.begin(), models.end(), "rtl") != models.end());
@@ -443,9 +461,14 @@ int run_compare(const CompareArgs& args) {
   }
   json stats = json::object();
   if (scene.surface) {
-    dmvr::SurfaceResult r = dmvr::render_surface(scene);
-    stats["float"] = surface_stats_json(r, scene);
-    images.emplace_back("float", std::move(r.image));
+    const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
+    for (const std::string& m : models) {
+      dmvr::SurfaceResult r =
+          dmvr::render_surface(scene, inputs, surface_model(scene, m, args.config));
+      warn_of_saturation(r, scene);
+      stats[m] = surface_stats_json(r, scene, m);
+      images.emplace_back(m, std::move(r.image));
+    }
   } else {
     const dmvr::Volume volume = dmvr::load_scene_volume(scene);
     for (const std::string& m : models) {

@@ -77,27 +77,30 @@ DMVR_BENCH(fixed_model, headsq_mip, "volume_headsq_mip.json")
 DMVR_BENCH(float_model, default, "default.json")
 DMVR_BENCH(fixed_model, default, "default.json")
 
-// Scan displacement and the second pass (float), the map and base loaded once; the counter
-// "triangles_per_s" counts the displaced mesh's triangles.
-void displacement(benchmark::State& state, const std::string& name) {
+// Scan displacement (the float or fixed unit) and the second pass, the map and base loaded
+// once; the counter "triangles_per_s" counts the displaced mesh's triangles.
+void displacement(benchmark::State& state, const std::string& name, dmvr::ScanModel model) {
   const dmvr::Scene scene = scene_named(name);
   const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
   std::uint64_t triangles = 0;
   for (auto _ : state) {
-    const dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs);
+    const dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs, model);
     triangles += r.mesh.triangles.size();
     benchmark::DoNotOptimize(r.image.rgb.data());
   }
   state.counters["triangles_per_s"] =
       benchmark::Counter(static_cast<double>(triangles), benchmark::Counter::kIsRate);
 }
-#define DMVR_BENCH_DISPLACE(label, file)                                                \
-  BENCHMARK_CAPTURE(displacement, label, std::string(file))                             \
+#define DMVR_BENCH_DISPLACE(label, file, model)                                         \
+  BENCHMARK_CAPTURE(displacement, label, std::string(file), dmvr::ScanModel::model)     \
       ->Unit(benchmark::kMillisecond)->UseRealTime();
-DMVR_BENCH_DISPLACE(sphere, "displace_sphere.json")
-DMVR_BENCH_DISPLACE(sphere_bump, "displace_sphere_bump.json")
-DMVR_BENCH_DISPLACE(helens, "displace_helens.json")
-DMVR_BENCH_DISPLACE(teapot, "displace_teapot.json")
+DMVR_BENCH_DISPLACE(sphere, "displace_sphere.json", floating)
+DMVR_BENCH_DISPLACE(sphere_fixed, "displace_sphere.json", fixed)
+DMVR_BENCH_DISPLACE(sphere_bump, "displace_sphere_bump.json", floating)
+DMVR_BENCH_DISPLACE(helens, "displace_helens.json", floating)
+DMVR_BENCH_DISPLACE(helens_fixed, "displace_helens.json", fixed)
+DMVR_BENCH_DISPLACE(teapot, "displace_teapot.json", floating)
+DMVR_BENCH_DISPLACE(teapot_fixed, "displace_teapot.json", fixed)
 
 }  // namespace
 

@@ -25,7 +25,8 @@ std::string code_only(const std::string& text) {
 TEST(DatapathRules, NoDivisionRemainderSqrtOrFloatingPoint) {
   const fs::path root = fs::path(DMVR_ASSETS).parent_path() / "cpp_model";
   std::vector<fs::path> files = {root / "include/dmvr/fixed_ops.h",
-                                 root / "include/dmvr/formats.h"};
+                                 root / "include/dmvr/formats.h",
+                                 root / "include/dmvr/scan_control.h"};
   for (const char* dir : {"src/fixed", "include/dmvr/fixed"})
     for (const auto& e : fs::directory_iterator(root / dir))
       if (e.path().filename() != "host_setup.h") files.push_back(e.path());  // host side

@@ -1,7 +1,8 @@
-// The scan displacement float model (scan_displace.h): closed surfaces stay closed, zero
-// displacement gives the base surface, the triangles of one base triangle cover it exactly once,
-// and the extremes (slivers, off-screen parts, the near plane, maximal displacement, a one-texel
-// map, a map with a step) behave.
+// The scan displacement models (scan_displace.h), float and fixed alike: closed surfaces stay
+// closed, zero displacement gives the base surface, the triangles of one base triangle cover it
+// exactly once, and the extremes (slivers, off-screen parts, the near plane and the guard band,
+// maximal displacement, a one-texel map, a map with a step) behave. The fixed model's
+// tolerances come from its formats (displace_formats.h); the float model's are rounding.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "dmvr/displacement_map.h"
 #include "dmvr/error.h"
+#include "dmvr/fixed/displace_formats.h"
 #include "dmvr/mesh.h"
 #include "dmvr/metrics.h"
 #include "dmvr/scan_displace.h"
@@ -24,6 +26,36 @@
 namespace {
 
 using Edge = std::pair<std::uint32_t, std::uint32_t>;
+
+enum class Model { floating, fixed };
+
+dmvr::DisplacedMesh scan(Model model, const dmvr::TriangleMesh& base,
+                         const dmvr::DisplacementMap& map, double scale,
+                         const dmvr::ClipCamera& cam, dmvr::ScanStats* stats = nullptr,
+                         dmvr::TextureInterpolation interpolation =
+                             dmvr::TextureInterpolation::perspective) {
+  if (model == Model::floating)
+    return dmvr::scan_displace(base, map, scale, cam, stats, interpolation);
+  return dmvr::to_double(dmvr::scan_displace_fixed(base, map, scale, cam, stats, interpolation));
+}
+
+class ScanDisplace : public ::testing::TestWithParam<Model> {
+ protected:
+  Model model() const { return GetParam(); }
+  bool fixed() const { return GetParam() == Model::fixed; }
+  // Distance, in world units, within which a point lies on its surface: rounding, or the fixed
+  // unit's quantisation (1/4096 pixel on the screen and 2^-24 in depth, and a texel's 2^-16).
+  double world_tolerance() const { return fixed() ? 2e-4 : 1e-9; }
+  // Screen area, in square pixels per pixel of perimeter, by which the pieces may miss their
+  // triangle: the fixed edge points lie within 1/256 pixel of the edge.
+  double area_tolerance() const { return fixed() ? 2.0 / 256 : 1e-9; }
+};
+
+INSTANTIATE_TEST_SUITE_P(Models, ScanDisplace,
+                         ::testing::Values(Model::floating, Model::fixed),
+                         [](const auto& info) {
+                           return info.param == Model::fixed ? "fixed" : "float";
+                         });
 
 // Each directed edge's count: a closed oriented surface has every edge once each way.
 std::map<Edge, int> directed_edges(const dmvr::DisplacedMesh& m) {
@@ -56,15 +88,20 @@ dmvr::ClipCamera orbit_camera(double azimuth, double elevation, double distance,
   return dmvr::make_clip_camera(dmvr::make_view(c, glm::dvec3(0.0), radius));
 }
 
-// Twice the signed screen area of a point triangle, y down (the emitter's triangles are
-// clockwise on the screen, so a ccw base seen from the front gives negative areas here).
-double screen_area2(const glm::dvec4& a, const glm::dvec4& b, const glm::dvec4& c,
-                    const dmvr::ClipCamera& cam) {
-  const glm::dvec2 p = cam.screen(a), q = cam.screen(b), r = cam.screen(c);
+// Twice the signed screen area of a triangle of homogeneous screen points, y down (the
+// emitter's triangles are clockwise on the screen, so a ccw base seen from the front gives
+// negative areas here).
+double screen_area2(const glm::dvec4& a, const glm::dvec4& b, const glm::dvec4& c) {
+  const glm::dvec2 p = glm::dvec2(a) / a.w, q = glm::dvec2(b) / b.w, r = glm::dvec2(c) / c.w;
   return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
 }
 
-TEST(ScanDisplace, ClosedSurfaceStaysClosed) {
+double screen_perimeter(const glm::dvec4& a, const glm::dvec4& b, const glm::dvec4& c) {
+  const glm::dvec2 p = glm::dvec2(a) / a.w, q = glm::dvec2(b) / b.w, r = glm::dvec2(c) / c.w;
+  return glm::length(q - p) + glm::length(r - q) + glm::length(p - r);
+}
+
+TEST_P(ScanDisplace, ClosedSurfaceStaysClosed) {
   const dmvr::TriangleMesh sphere = dmvr::make_icosphere(2);
   dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("waves", 64);
   map.wrap_u = true;
@@ -86,7 +123,7 @@ TEST(ScanDisplace, ClosedSurfaceStaysClosed) {
          {dmvr::TextureInterpolation::perspective, dmvr::TextureInterpolation::screen}) {
       dmvr::ScanStats stats;
       const dmvr::DisplacedMesh m =
-          dmvr::scan_displace(sphere, map, 0.2, cam, &stats, interpolation);
+          scan(model(), sphere, map, 0.2, cam, &stats, interpolation);
       EXPECT_EQ(stats.base_triangles, sphere.triangles.size());
       EXPECT_EQ(stats.clipped_triangles + stats.culled_triangles, 0u);
       EXPECT_GT(m.triangles.size(), 4 * sphere.triangles.size()) << "hardly displaced";
@@ -103,36 +140,70 @@ TEST(ScanDisplace, ClosedSurfaceStaysClosed) {
   }
 }
 
-TEST(ScanDisplace, ZeroDisplacementGivesTheBaseSurface) {
+// Random views, sizes, scales and interpolations: the displaced sphere stays closed. Views close
+// to the sphere make large and sliver triangles, rows through vertices and grazing edges.
+TEST_P(ScanDisplace, ClosedFromRandomViews) {
+  const dmvr::TriangleMesh sphere = dmvr::make_icosphere(2);
+  dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("waves", 32);
+  map.wrap_u = true;
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> azimuth(-180, 180), elevation(-89, 89), unit(0, 1);
+  for (int view = 0; view < 100; ++view) {
+    const int width = 8 + static_cast<int>(unit(rng) * 160);
+    const int height = 8 + static_cast<int>(unit(rng) * 160);
+    const double distance = 1.6 + 3 * unit(rng), scale = 0.3 * unit(rng);
+    const auto projection = unit(rng) < 0.3 ? dmvr::Projection::parallel
+                                            : dmvr::Projection::perspective;
+    const auto interpolation = unit(rng) < 0.5 ? dmvr::TextureInterpolation::perspective
+                                               : dmvr::TextureInterpolation::screen;
+    SCOPED_TRACE("view " + std::to_string(view));
+    const dmvr::ClipCamera cam = orbit_camera(azimuth(rng), elevation(rng), distance, width,
+                                              height, projection, 1.0 + scale);
+    dmvr::ScanStats stats;
+    const dmvr::DisplacedMesh m = scan(model(), sphere, map, scale, cam, &stats, interpolation);
+    ASSERT_EQ(stats.clipped_triangles + stats.culled_triangles, 0u);
+    ASSERT_EQ(open_edges(m), 0);
+    const long e = static_cast<long>(directed_edges(m).size()) / 2;
+    ASSERT_EQ(static_cast<long>(m.points.size()) - e + static_cast<long>(m.triangles.size()), 2);
+  }
+}
+
+TEST_P(ScanDisplace, ZeroDisplacementGivesTheBaseSurface) {
   const dmvr::TriangleMesh plane = dmvr::make_plane(4, 1.5);
   const dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("text", 32);
   const dmvr::ClipCamera cam =
       orbit_camera(30, 50, 2.5, 80, 64, dmvr::Projection::perspective, 1.3);
-  const dmvr::DisplacedMesh m = dmvr::scan_displace(plane, map, 0.0, cam);
+  const dmvr::DisplacedMesh m = scan(model(), plane, map, 0.0, cam);
   ASSERT_GT(m.points.size(), 1000u);
+  const double tolerance = world_tolerance();
   for (const glm::dvec3& p : dmvr::world_positions(m, cam)) {
-    EXPECT_NEAR(p.y, 0.0, 1e-9);
-    EXPECT_LE(std::abs(p.x), 1.0 + 1e-9);
-    EXPECT_LE(std::abs(p.z), 1.0 / 1.5 + 1e-9);
+    EXPECT_NEAR(p.y, 0.0, tolerance);
+    EXPECT_LE(std::abs(p.x), 1.0 + tolerance);
+    EXPECT_LE(std::abs(p.z), 1.0 / 1.5 + tolerance);
   }
   // The pieces cover the base's screen area, none reversed.
-  double base_area = 0.0, pieces = 0.0;
+  double base_area = 0.0, pieces = 0.0, perimeter = 0.0;
   for (const auto& t : plane.triangles) {
     glm::dvec4 c[3];
-    for (int k = 0; k < 3; ++k) c[k] = cam.clip_from_world * glm::dvec4(plane.positions[t[k]], 1.0);
-    base_area += screen_area2(c[0], c[1], c[2], cam);
+    for (int k = 0; k < 3; ++k)
+      c[k] = cam.homogeneous_screen(cam.clip_from_world * glm::dvec4(plane.positions[t[k]], 1.0));
+    base_area += screen_area2(c[0], c[1], c[2]);
+    perimeter += screen_perimeter(c[0], c[1], c[2]);
   }
+  double reversed = 0.0;
   for (const auto& t : m.triangles) {
-    const double a = screen_area2(m.points[t[0]], m.points[t[1]], m.points[t[2]], cam);
-    EXPECT_LE(a, 1e-9) << "a reversed piece";
+    const double a = screen_area2(m.points[t[0]], m.points[t[1]], m.points[t[2]]);
+    reversed += std::max(a, 0.0);
     pieces += a;
   }
-  EXPECT_NEAR(pieces, base_area, 1e-9 * std::abs(base_area));
+  EXPECT_LE(reversed, fixed() ? area_tolerance() * perimeter : 1e-9) << "reversed pieces";
+  EXPECT_NEAR(pieces, base_area, fixed() ? area_tolerance() * perimeter
+                                         : 1e-9 * std::abs(base_area));
 }
 
 // One triangle in clip space (clip_from_world the identity or a projective map), zero
 // displacement: its pieces tile it exactly, however it meets the pixel grid.
-TEST(ScanDisplace, PiecesTileTheirTriangle) {
+TEST_P(ScanDisplace, PiecesTileTheirTriangle) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> coord(-1.6, 1.6);
   const dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("constant", 1);
@@ -170,17 +241,23 @@ TEST(ScanDisplace, PiecesTileTheirTriangle) {
         base.uv.push_back({0.5, 0.5});
       }
       base.triangles.push_back({0, 1, 2});
-      const dmvr::DisplacedMesh m = dmvr::scan_displace(base, map, 0.0, *cam);
+      const dmvr::DisplacedMesh m = scan(model(), base, map, 0.0, *cam);
       glm::dvec4 c[3];
-      for (int k = 0; k < 3; ++k) c[k] = cam->clip_from_world * glm::dvec4(triangles[i][k], 1.0);
-      const double area = screen_area2(c[0], c[1], c[2], *cam);
-      double pieces = 0.0;
+      for (int k = 0; k < 3; ++k)
+        c[k] = cam->homogeneous_screen(cam->clip_from_world * glm::dvec4(triangles[i][k], 1.0));
+      const double area = screen_area2(c[0], c[1], c[2]);
+      const double tolerance = fixed() ? area_tolerance() * screen_perimeter(c[0], c[1], c[2])
+                                       : 1e-9 * (1.0 + std::abs(area));
+      // Reversed pieces: none in float; in fixed, slivers folded by the rounding of the edge
+      // points (within 1/512 pixel of their edge), so thinner than that along the perimeter.
+      double pieces = 0.0, reversed = 0.0;
       for (const auto& t : m.triangles) {
-        const double a = screen_area2(m.points[t[0]], m.points[t[1]], m.points[t[2]], *cam);
-        EXPECT_GE(a * (area < 0 ? -1.0 : 1.0), -1e-9 * (1.0 + std::abs(area)));
+        const double a = screen_area2(m.points[t[0]], m.points[t[1]], m.points[t[2]]);
+        reversed += std::max(0.0, -a * (area < 0 ? -1.0 : 1.0));
         pieces += a;
       }
-      EXPECT_NEAR(pieces, area, 1e-9 * (1.0 + std::abs(area)));
+      EXPECT_LE(reversed, fixed() ? tolerance : 1e-9 * (1.0 + std::abs(area)));
+      EXPECT_NEAR(pieces, area, tolerance);
       // A manifold piece with a boundary (a collinear triangle may weld coincident points).
       if (std::abs(area) < 1e-6) continue;
       const std::map<Edge, int> edges = directed_edges(m);
@@ -194,36 +271,37 @@ TEST(ScanDisplace, PiecesTileTheirTriangle) {
   }
 }
 
-TEST(ScanDisplace, MaximalDisplacementReachesTheMaximalPoint) {
+TEST_P(ScanDisplace, MaximalDisplacementReachesTheMaximalPoint) {
   const dmvr::TriangleMesh plane = dmvr::make_plane(3, 1.0);
   const dmvr::DisplacementMap constant = dmvr::synthetic_displacement_map("constant", 1);
   const dmvr::ClipCamera cam =
       orbit_camera(-20, 35, 3.0, 64, 64, dmvr::Projection::perspective, 1.5);
-  const dmvr::DisplacedMesh m = dmvr::scan_displace(plane, constant, 0.3, cam);
+  const dmvr::DisplacedMesh m = scan(model(), plane, constant, 0.3, cam);
   ASSERT_GT(m.points.size(), 500u);
-  for (const glm::dvec3& p : dmvr::world_positions(m, cam)) EXPECT_NEAR(p.y, 0.3, 1e-9);
+  for (const glm::dvec3& p : dmvr::world_positions(m, cam))
+    EXPECT_NEAR(p.y, 0.3, world_tolerance());
 }
 
-TEST(ScanDisplace, OneTexelMapAndAStep) {
+TEST_P(ScanDisplace, OneTexelMapAndAStep) {
   const dmvr::TriangleMesh plane = dmvr::make_plane(2, 1.0);
   const dmvr::ClipCamera cam =
       orbit_camera(0, 60, 2.5, 64, 64, dmvr::Projection::parallel, 1.5);
   dmvr::DisplacementMap one = dmvr::synthetic_displacement_map("constant", 1);
   one.texels[0] = 16384;
-  for (const glm::dvec3& p : dmvr::world_positions(dmvr::scan_displace(plane, one, 0.5, cam), cam))
-    EXPECT_NEAR(p.y, 0.5 * 16384 / 65535.0, 1e-9);
+  for (const glm::dvec3& p : dmvr::world_positions(scan(model(), plane, one, 0.5, cam), cam))
+    EXPECT_NEAR(p.y, 0.5 * 16384 / 65535.0, world_tolerance());
   // The step map (0 below u = 0.5, 1 above, bilinear between the two middle texels).
   const dmvr::DisplacementMap step = dmvr::synthetic_displacement_map("step", 8);
-  const dmvr::DisplacedMesh m = dmvr::scan_displace(plane, step, 0.5, cam);
+  const dmvr::DisplacedMesh m = scan(model(), plane, step, 0.5, cam);
   int low = 0, high = 0;
   for (const glm::dvec3& p : dmvr::world_positions(m, cam)) {
     // The plane's x is 2u - 1; the ramp lies between texel centres 3.5/8 and 4.5/8.
     const double u = 0.5 * (p.x + 1.0);
     if (u < 3.5 / 8 - 0.01) {
-      EXPECT_NEAR(p.y, 0.0, 1e-9);
+      EXPECT_NEAR(p.y, 0.0, world_tolerance());
       ++low;
     } else if (u > 4.5 / 8 + 0.01) {
-      EXPECT_NEAR(p.y, 0.5, 1e-9);
+      EXPECT_NEAR(p.y, 0.5, world_tolerance());
       ++high;
     }
   }
@@ -232,7 +310,7 @@ TEST(ScanDisplace, OneTexelMapAndAStep) {
   for (const auto& [e, n] : directed_edges(m)) EXPECT_EQ(n, 1);
 }
 
-TEST(ScanDisplace, NearPlaneClipsAndEverythingStaysFinite) {
+TEST_P(ScanDisplace, NearPlaneClipsAndEverythingStaysFinite) {
   const dmvr::TriangleMesh sphere = dmvr::make_icosphere(2);
   dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("waves", 32);
   map.wrap_u = true;
@@ -240,13 +318,57 @@ TEST(ScanDisplace, NearPlaneClipsAndEverythingStaysFinite) {
   // triangles around it, vertices close to it have w near zero, those behind it are culled.
   const dmvr::ClipCamera cam =
       orbit_camera(10, 10, 0.9, 64, 64, dmvr::Projection::perspective, 1.0);
+  // Ten times the radius is too large for the fixed formats: clamped, counted, still finite.
+  for (const double scale : {0.1, 10.0}) {
+    SCOPED_TRACE(scale);
+    dmvr::ScanStats stats;
+    const dmvr::DisplacedMesh m = scan(model(), sphere, map, scale, cam, &stats);
+    EXPECT_GT(stats.clipped_triangles, 0u);
+    EXPECT_GT(stats.culled_triangles, 0u);
+    EXPECT_EQ(stats.saturated_values > 0, fixed() && scale > 1.0);
+    EXPECT_GT(m.triangles.size(), 1000u);
+    for (const glm::dvec4& p : m.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z + p.w));
+    for (const auto& [e, n] : directed_edges(m)) EXPECT_EQ(n, 1);
+  }
+}
+
+// A vertex far outside the screen: the guard band (GUARD_PIXELS around the screen) clips the
+// triangle, every point stays within it, no value saturates, and the pieces tile the clipped
+// triangle.
+TEST_P(ScanDisplace, GuardBandClipsFarVertices) {
+  const dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("constant", 1);
+  dmvr::ClipCamera cam;  // clip = world: sx = (x + 1) / 2 · 24, sy = (1 - y) / 2 · 16
+  cam.width = 24;
+  cam.height = 16;
+  dmvr::TriangleMesh base;
+  base.positions = {{-0.5, -0.5, 0}, {1e4, 0.5, 0}, {0.5, 0.5, 0}};
+  base.normals.assign(3, {0.0, 0.0, 1.0});
+  base.uv.assign(3, {0.5, 0.5});
+  base.triangles = {{0, 1, 2}};
   dmvr::ScanStats stats;
-  const dmvr::DisplacedMesh m = dmvr::scan_displace(sphere, map, 0.1, cam, &stats);
-  EXPECT_GT(stats.clipped_triangles, 0u);
-  EXPECT_GT(stats.culled_triangles, 0u);
-  EXPECT_GT(m.triangles.size(), 1000u);
-  for (const glm::dvec4& p : m.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z + p.w));
-  for (const auto& [e, n] : directed_edges(m)) EXPECT_EQ(n, 1);
+  const dmvr::DisplacedMesh m = scan(model(), base, map, 0.0, cam, &stats);
+  EXPECT_EQ(stats.clipped_triangles, 1u);
+  EXPECT_EQ(stats.saturated_values, 0u);
+  const double g = dmvr::kDisplaceFormats.guard_pixels;
+  double pieces = 0.0;
+  for (const glm::dvec4& p : m.points) {
+    EXPECT_LE(p.x / p.w, cam.width + g + 1e-6);
+    EXPECT_GE(p.x / p.w, 6.0 - 1e-6);
+  }
+  for (const auto& t : m.triangles)
+    pieces += screen_area2(m.points[t[0]], m.points[t[1]], m.points[t[2]]);
+  // The triangle in pixels: (6, 12), (120012, 4), (18, 4), cut at sx = 24 + G; twice its area.
+  const double right = cam.width + g, x1 = 120012.0;
+  const double top = (right - 6.0) / (x1 - 6.0);
+  const glm::dvec2 a{6, 12}, c{18, 4}, on_top{right, 4}, on_long{right, 12 + top * (4 - 12)};
+  const auto area2 = [](glm::dvec2 p, glm::dvec2 q, glm::dvec2 r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double clipped = area2(a, on_long, on_top) + area2(a, on_top, c);
+  const double perimeter = glm::length(on_long - a) + glm::length(on_top - on_long) +
+                           glm::length(c - on_top) + glm::length(a - c);
+  EXPECT_NEAR(std::abs(pieces), std::abs(clipped),
+              fixed() ? area_tolerance() * perimeter : 1e-9 * std::abs(clipped));
 }
 
 }  // namespace
@@ -273,6 +395,21 @@ TEST(ScanDisplace, ImageFollowsTheDenseReferenceBumpMappingMissesItsSilhouette) 
   EXPECT_LT(bump.psnr_db, scan.psnr_db);
 }
 
+// The fixed unit follows the float one: nearly the same mesh and image.
+TEST(ScanDisplace, FixedImageFollowsTheFloatOne) {
+  dmvr::Scene scene = dmvr::load_scene(std::string(DMVR_ASSETS) + "/scenes/displace_sphere.json");
+  scene.camera.width = scene.camera.height = 96;
+  const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
+  const dmvr::SurfaceResult floating = dmvr::render_surface(scene, inputs);
+  const dmvr::SurfaceResult fixed = dmvr::render_surface(scene, inputs, dmvr::ScanModel::fixed);
+  EXPECT_EQ(fixed.scan.saturated_values, 0u);
+  EXPECT_NEAR(static_cast<double>(fixed.mesh.triangles.size()),
+              static_cast<double>(floating.mesh.triangles.size()),
+              0.01 * static_cast<double>(floating.mesh.triangles.size()));
+  EXPECT_GT(dmvr::compare_images(fixed.image, floating.image).psnr_db, 45.0);
+}
+
+
 }  // namespace
 
 namespace {
@@ -280,7 +417,7 @@ namespace {
 // The teapot's patches meet at bit-identical points and the map is 0 along their borders, so
 // the displaced mesh is open only along the teapot's own boundary (spout, handle, lid): every
 // edge that has no reverse lies on an open edge of the base.
-TEST(ScanDisplace, TeapotPatchesMeetWithoutCracks) {
+TEST_P(ScanDisplace, TeapotPatchesMeetWithoutCracks) {
   const dmvr::TriangleMesh teapot = dmvr::load_bezier_patches(
       std::string(DMVR_SHARED_DATA) + "/meshes/newell_teapot.txt", 4);
   ASSERT_EQ(teapot.triangles.size(), 32u * 4 * 4 * 2);
@@ -311,13 +448,13 @@ TEST(ScanDisplace, TeapotPatchesMeetWithoutCracks) {
   const dmvr::DisplacementMap bumps = dmvr::synthetic_displacement_map("bumps", 64);
   const dmvr::ClipCamera cam =
       orbit_camera(35, 25, 3.2, 96, 96, dmvr::Projection::perspective, 1.05);
-  const dmvr::DisplacedMesh m = dmvr::scan_displace(teapot, bumps, 0.05, cam);
+  const dmvr::DisplacedMesh m = scan(model(), teapot, bumps, 0.05, cam);
   const std::vector<glm::dvec3> world = dmvr::world_positions(m, cam);
   const auto on_open_base_edge = [&](const glm::dvec3& p) {
     for (const auto& [a, b] : open) {
       const glm::dvec3 ab = b - a;
       const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
-      if (glm::length(a + t * ab - p) < 1e-7) return true;
+      if (glm::length(a + t * ab - p) < std::max(1e-7, world_tolerance())) return true;
     }
     return false;
   };

@@ -208,9 +208,9 @@ TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(path("stats.json")));
 }
 
-// A displacement scene renders with the float model to an image, a PLY mesh of the displaced
-// surface and statistics; the models and options that do not apply to it are refused by name,
-// with no output.
+// A displacement scene renders with the float and the fixed model to an image, a PLY mesh of
+// the displaced surface and statistics; the models and options that do not apply to it are
+// refused by name, with no output.
 TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   const std::string scene = write_scene("d.json", R"({
     "surface": {"base": "icosphere", "level": 2, "map": {"synthetic": "waves", "size": 64},
@@ -244,9 +244,18 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
       static_cast<long>(fs::file_size(path("d.ply"))) - static_cast<long>(ply.tellg());
   EXPECT_EQ(body, vertices * 48 + faces * 13);
 
+  const CommandResult fixed = run("render " + scene + " --model fixed -o " + path("f.png") +
+                                  " --stats " + path("f.json"));
+  ASSERT_EQ(fixed.status, 0) << fixed.output;
+  const auto fixed_stats = nlohmann::json::parse(std::ifstream(path("f.json")));
+  EXPECT_EQ(fixed_stats["model"], "fixed");
+  EXPECT_EQ(fixed_stats["saturated_values"], 0);
+  EXPECT_EQ(fixed_stats["base_triangles"], 320);
+
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
-           {"--model fixed", {"float model only", "'fixed'"}},
-           {"--model rtl", {"float model only", "'rtl'"}},
+           {"--model rtl", {"float and fixed models", "'rtl'"}},
+           {"--model exact", {"float and fixed models", "'exact'"}},
+           {"--model fixed --config narrow", {"--config narrow", "one set"}},
            {"--memory sdram", {"need the rtl model"}}}) {
     SCOPED_TRACE(args);
     const CommandResult bad = run("render " + scene + " -o " + path("x.png") + " --mesh " +
@@ -263,13 +272,19 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   EXPECT_EQ(volume_mesh.status, 1);
   EXPECT_NE(volume_mesh.output.find("--mesh is for displacement scenes"), std::string::npos);
   EXPECT_FALSE(fs::exists(path("x.png")));
-  // compare needs the one model against a reference; sweep refuses.
-  EXPECT_EQ(run("compare " + scene).status, 1);
+  // compare: one model against a reference, or float against fixed by default; sweep refuses.
+  EXPECT_EQ(run("compare " + scene + " --models fixed").status, 1);
   const CommandResult cmp = run("compare " + scene + " --models float --reference " +
                                 path("d.png") + " --json " + path("c.json"));
   ASSERT_EQ(cmp.status, 0) << cmp.output;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(path("c.json")))["pairs"][0]["identical_fraction"],
             1.0);
+  const CommandResult models = run("compare " + scene + " --json " + path("m.json"));
+  ASSERT_EQ(models.status, 0) << models.output;
+  const auto pair = nlohmann::json::parse(std::ifstream(path("m.json")))["pairs"][0];
+  EXPECT_EQ(pair["a"], "float");
+  EXPECT_EQ(pair["b"], "fixed");
+  EXPECT_GT(pair["psnr_db"].get<double>(), 35.0);
   EXPECT_EQ(run("sweep " + scene + " --set surface.scale=0.1,0.2").status, 1);
 }
 

@@ -45,7 +45,13 @@ struct SurfaceResult {
   double wall_seconds = 0.0;  // the frame: scan (or tessellation) and rasteriser, not loading
 };
 
-SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs);
-SurfaceResult render_surface(const Scene& scene);  // loads, then renders
+// The model of the scan unit; bump mapping, the reference and the second pass are float in
+// both.
+enum class ScanModel { floating, fixed };
+
+SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs,
+                             ScanModel model = ScanModel::floating);
+SurfaceResult render_surface(const Scene& scene,
+                             ScanModel model = ScanModel::floating);  // loads, then renders
 
 }  // namespace dmvr
