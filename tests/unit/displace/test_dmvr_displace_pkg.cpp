@@ -77,7 +77,8 @@ TEST(DisplacePkg, OperationsEqualTheirTwins) {
     ASSERT_EQ(ops.eval(a, b, texel).component, dmvr::displace_component(a, b, texel))
         << "displace_component(" << a << ", " << b << ", " << texel << ")";
     int64_t texels[4];
-    for (int64_t& x : texels) x = pick(0, texel_max, static_cast<int64_t>(rng.below(texel_max + 1)));
+    for (int64_t& x : texels)
+      x = pick(0, texel_max, static_cast<int64_t>(rng.below(texel_max + 1)));
     const int64_t wu = pick(0, weight_max, static_cast<int64_t>(rng.below(weight_max + 1)));
     const int64_t wv = pick(0, weight_max, static_cast<int64_t>(rng.below(weight_max + 1)));
     ASSERT_EQ(ops.eval(texels[0], texels[1], texels[2], texels[3], wu, wv).bilinear,
