@@ -441,9 +441,10 @@ int run_compare(const CompareArgs& args) {
   if (!args.json_out.empty()) check_writable_location(args.json_out, "comparison");
   std::vector<std::string> models =
       args.models.empty() ? dmvr::default_compare_models() : args.models;
+  std::vector<dmvr::ScanModel> scan_models;  // surface scenes: each model's, checked up front
   if (scene.surface) {
     if (args.models.empty()) models = {"float", "fixed"};
-    for (const std::string& m : models) surface_model(scene, m, args.config);
+    for (const std::string& m : models) scan_models.push_back(surface_model(scene, m, args.config));
     if (models.size() < 2 && args.reference.empty())
       throw dmvr::Error(args.scene + ": with one model, compare needs --reference");
   }
@@ -462,12 +463,11 @@ int run_compare(const CompareArgs& args) {
   json stats = json::object();
   if (scene.surface) {
     const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
-    for (const std::string& m : models) {
-      dmvr::SurfaceResult r =
-          dmvr::render_surface(scene, inputs, surface_model(scene, m, args.config));
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs, scan_models[i]);
       warn_of_saturation(r, scene);
-      stats[m] = surface_stats_json(r, scene, m);
-      images.emplace_back(m, std::move(r.image));
+      stats[models[i]] = surface_stats_json(r, scene, models[i]);
+      images.emplace_back(models[i], std::move(r.image));
     }
   } else {
     const dmvr::Volume volume = dmvr::load_scene_volume(scene);
