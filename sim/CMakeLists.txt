@@ -1,4 +1,5 @@
 add_subdirectory(harness)
 add_subdirectory(mem)
 add_subdirectory(rpu)
+add_subdirectory(displace)
 add_subdirectory(app)

@@ -187,7 +187,7 @@ class FloatDatapath {
       const double last = std::min(std::ceil(b.sy - 0.5) - 1.0, camera_.height - 1.0);
       for (double j = first; j <= last; j += 1.0) {
         const double t = (j + 0.5 - a.sy) / (b.sy - a.sy);
-        crossings.push_back({{lerp(a, b, t), static_cast<int>(j)}, t});
+        crossings.push_back({{lerp(a, b, t), static_cast<int>(j), -1}, t});
         crossings.back().point.s.sy = j + 0.5;
       }
     }
@@ -200,7 +200,7 @@ class FloatDatapath {
         Sample p = lerp(a, b, t);
         p.sx = i + 0.5;
         if (p.sy < 0.0 || p.sy > camera_.height || std::floor(p.sy) + 0.5 == p.sy) continue;
-        crossings.push_back({{p, -1}, t});
+        crossings.push_back({{p, -1, static_cast<int>(i)}, t});
       }
     }
     std::stable_sort(crossings.begin(), crossings.end(),
@@ -299,39 +299,50 @@ FixedScanVertex quantise(const ScreenVertex& v, const ClipCamera& camera, ScanSt
 DisplacedMesh scan_displace(const TriangleMesh& base, const DisplacementMap& map, double scale,
                             const ClipCamera& camera, ScanStats* stats,
                             TextureInterpolation texture_interpolation) {
-  DisplacedMesh out;
+  ScanStream<glm::dvec4> stream;
   ScanStats local;
   ScanStats& counts = stats ? *stats : local;
   const FloatDatapath datapath(map, camera, texture_interpolation);
-  ScanControl<FloatDatapath> control(datapath, out, counts);
+  ScanControl<FloatDatapath> control(datapath, stream, counts);
   for_each_screen_triangle(base, map, scale, camera, counts,
                            [&](const std::array<ScreenVertex, 3>& v) {
                              control.scan({datapath.setup(v[0]), datapath.setup(v[1]),
                                            datapath.setup(v[2])});
                            });
-  return out;
+  return join_scan_stream(stream, &FloatDatapath::bits, counts);
+}
+
+FixedScanInput fixed_scan_input(const TriangleMesh& base, const DisplacementMap& map,
+                                double scale, const ClipCamera& camera, ScanStats* stats,
+                                TextureInterpolation texture_interpolation) {
+  ScanStats local;
+  ScanStats& counts = stats ? *stats : local;
+  FixedScanInput in;
+  for_each_screen_triangle(base, map, scale, camera, counts,
+                           [&](const std::array<ScreenVertex, 3>& v) {
+                             in.triangles.push_back({quantise(v[0], camera, counts),
+                                                     quantise(v[1], camera, counts),
+                                                     quantise(v[2], camera, counts)});
+                           });
+  in.settings.width = camera.width;
+  in.settings.height = camera.height;
+  in.settings.perspective = texture_interpolation == TextureInterpolation::perspective;
+  in.settings.map = {map.texels.data(), map.width, map.height, map.wrap_u};
+  return in;
 }
 
 FixedDisplacedMesh scan_displace_fixed(const TriangleMesh& base, const DisplacementMap& map,
                                        double scale, const ClipCamera& camera, ScanStats* stats,
-                                       TextureInterpolation texture_interpolation) {
+                                       TextureInterpolation texture_interpolation,
+                                       const FixedScanUnit& unit) {
   ScanStats local;
   ScanStats& counts = stats ? *stats : local;
-  std::vector<std::array<FixedScanVertex, 3>> triangles;
-  for_each_screen_triangle(base, map, scale, camera, counts,
-                           [&](const std::array<ScreenVertex, 3>& v) {
-                             triangles.push_back({quantise(v[0], camera, counts),
-                                                  quantise(v[1], camera, counts),
-                                                  quantise(v[2], camera, counts)});
-                           });
-  FixedScanSettings settings;
-  settings.width = camera.width;
-  settings.height = camera.height;
-  settings.perspective = texture_interpolation == TextureInterpolation::perspective;
-  settings.map = {map.texels.data(), map.width, map.height, map.wrap_u};
-  FixedDisplacedMesh out;
-  scan_displace_unit(triangles, settings, out, counts);
-  return out;
+  const FixedScanInput in =
+      fixed_scan_input(base, map, scale, camera, &counts, texture_interpolation);
+  FixedScanStream stream;
+  if (unit) stream = unit(in, counts);
+  else scan_displace_unit(in.triangles, in.settings, stream, counts);
+  return join_scan_stream(stream, fixed_point_bits, counts);
 }
 
 DisplacedMesh to_double(const FixedDisplacedMesh& mesh) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -117,7 +118,10 @@ SurfaceResult render_surface(const Scene& scene, ScanModel model) {
   return render_surface(scene, load_surface(scene), model);
 }
 
-SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs, ScanModel model) {
+SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs, ScanModel model,
+                             const FixedScanUnit& rtl_unit) {
+  if (model == ScanModel::rtl && !rtl_unit)
+    throw std::logic_error("render_surface: the rtl model needs the RTL's unit");
   const auto start = std::chrono::steady_clock::now();
   const SurfaceSpec& surface = *scene.surface;
   const auto& [map, base, view, camera] = inputs;
@@ -136,11 +140,13 @@ SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs, Sc
     r.mesh = reference_surface(base, map, surface.scale, camera);
   } else {
     const DisplacedMesh displaced =
-        model == ScanModel::fixed
-            ? to_double(scan_displace_fixed(base, map, surface.scale, camera, &r.scan,
-                                            surface.texture_interpolation))
-            : scan_displace(base, map, surface.scale, camera, &r.scan,
-                            surface.texture_interpolation);
+        model == ScanModel::floating
+            ? scan_displace(base, map, surface.scale, camera, &r.scan,
+                            surface.texture_interpolation)
+            : to_double(scan_displace_fixed(base, map, surface.scale, camera, &r.scan,
+                                            surface.texture_interpolation,
+                                            model == ScanModel::rtl ? rtl_unit
+                                                                    : FixedScanUnit{}));
     r.mesh.positions = world_positions(displaced, camera);
     r.mesh.triangles = displaced.triangles;
     r.mesh.normals = vertex_normals(r.mesh.positions, r.mesh.triangles);

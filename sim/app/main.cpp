@@ -24,11 +24,13 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "dmvr/displace/rtl_scan.h"
 #include "dmvr/error.h"
 #include "dmvr/formats_io.h"
 #include "dmvr/image.h"
@@ -231,7 +233,8 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
       "--word-cache", args.word_cache,
       "rtl --memory sdram: each memory's word cache (four words) serves repeated reads");
   args.latency_option = cmd->add_option("--memory-latency", args.memory_latency,
-                                        "rtl: ideal memory latency in cycles (default 8)")
+                                        "rtl: ideal memory latency in cycles (default 8; "
+                                        "displacement scenes: the texture memory's, default 2)")
                             ->check(CLI::Range(1u, 100000u));
   args.jitter_option =
       cmd->add_option("--memory-jitter", args.memory_jitter,
@@ -341,7 +344,7 @@ json difference_json(const std::string& a, const std::string& b, const dmvr::Ima
           {"coverage_difference", d.coverage_difference}};
 }
 
-// The scan unit's models: float and fixed (the rtl unit does not exist yet).
+// The scan unit's models: float, fixed and rtl.
 dmvr::ScanModel surface_model(const dmvr::Scene& scene, const std::string& model,
                               const std::string& config) {
   if (config != "default")
@@ -349,8 +352,41 @@ dmvr::ScanModel surface_model(const dmvr::Scene& scene, const std::string& model
                       scene.path.string() + " has one set (docs/interfaces.md §12.5)");
   if (model == "float") return dmvr::ScanModel::floating;
   if (model == "fixed") return dmvr::ScanModel::fixed;
-  throw dmvr::Error(scene.path.string() + ": a displacement scene has the float and fixed models "
-                    "so far, not '" + model + "' (use --model float or fixed)");
+  if (model == "rtl") return dmvr::ScanModel::rtl;
+  throw dmvr::Error(scene.path.string() + ": a displacement scene has the float, fixed and rtl "
+                    "models, not '" + model + "'");
+}
+
+// The rtl scan unit's options: the texture memory's latency and jitter, the seed, the trace;
+// the volume RTL's options are refused by name, and all of them without the rtl model.
+dmvr::FixedScanUnit surface_rtl_unit(const RtlArgs& args, const dmvr::Scene& scene,
+                                     bool rtl_runs) {
+  const bool volume_only =
+      args.memory != "ideal" || args.memory_reorder || !args.trace_pixel.empty() ||
+      args.ray_slots_option->count() > 0 || args.ray_gang_option->count() > 0 ||
+      args.ray_burst_option->count() > 0 || args.cas_option->count() > 0 ||
+      args.bank_map_option->count() > 0 || args.organisation_option->count() > 0 ||
+      args.address_fifo_option->count() > 0 || args.back_door_option->count() > 0 ||
+      args.word_cache_option->count() > 0;
+  if (volume_only)
+    throw dmvr::Error(scene.path.string() + ": --ray-*, --memory sdram and its options, "
+                      "--memory-reorder and --trace-pixel are for volume scenes");
+  const bool given = !args.trace.empty() || !args.trace_window.empty() ||
+                     args.latency_option->count() > 0 || args.jitter_option->count() > 0;
+  if (given && !rtl_runs)
+    throw dmvr::Error("--memory-latency, --memory-jitter and --trace* need the rtl model");
+  if (!args.trace_window.empty() && args.trace.empty())
+    throw dmvr::Error("--trace-window needs --trace FILE.fst");
+  dmvr::displace::RtlScanOptions o;
+  if (args.latency_option->count() > 0) o.texture_latency = args.memory_latency;
+  o.texture_jitter = args.memory_jitter;
+  o.seed = args.seed;
+  o.trace_file = args.trace;
+  if (!args.trace_window.empty())
+    std::tie(o.trace_start, o.trace_end) = parse_pair(args.trace_window, ':', "--trace-window");
+  return [o](const dmvr::FixedScanInput& in, dmvr::ScanStats& stats) {
+    return dmvr::displace::scan_rtl(in, stats, o);
+  };
 }
 
 // Clamped vertex values change the mesh where they occur: said on stderr, not only in --stats.
@@ -388,8 +424,19 @@ json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene,
     j["clipped_triangles"] = s.clipped_triangles;
     j["culled_triangles"] = s.culled_triangles;
     j["scanned_triangles"] = s.scanned_triangles;
+    j["degenerate_triangles"] = s.degenerate_triangles;
     j["rows"] = s.rows;
-    if (model == "fixed") j["saturated_values"] = s.saturated_values;
+    if (model != "float") j["saturated_values"] = s.saturated_values;
+    if (model == "rtl") {
+      // The unit's clock: cycles for the frame, per scanned triangle and per point it sent.
+      j["cycles"] = s.cycles;
+      j["unit_points"] = s.unit_points;
+      j["cycles_per_triangle"] =
+          s.scanned_triangles ? static_cast<double>(s.cycles) / s.scanned_triangles : 0.0;
+      j["cycles_per_point"] =
+          s.unit_points ? static_cast<double>(s.cycles) / s.unit_points : 0.0;
+      j["frames_per_second_at_100mhz"] = s.cycles ? 100e6 / static_cast<double>(s.cycles) : 0.0;
+    }
     j["emitted_triangles_per_base_triangle"] =
         s.base_triangles ? static_cast<double>(s.emitted_triangles) / s.base_triangles : 0.0;
   }
@@ -411,8 +458,10 @@ int run_render(const RenderArgs& args) {
   if (!args.mesh.empty()) check_writable_location(args.mesh, "mesh");
   if (scene.surface) {
     const dmvr::ScanModel model = surface_model(scene, args.model, args.config);
-    rtl_options(args.rtl, args.config, false);  // refuses RTL options
-    const dmvr::SurfaceResult r = dmvr::render_surface(scene, model);
+    const dmvr::FixedScanUnit rtl_unit =
+        surface_rtl_unit(args.rtl, scene, model == dmvr::ScanModel::rtl);
+    const dmvr::SurfaceResult r =
+        dmvr::render_surface(scene, dmvr::load_surface(scene), model, rtl_unit);
     warn_of_saturation(r, scene);
     dmvr::write_png(r.image, args.output);
     if (!args.mesh.empty()) dmvr::write_ply(r.mesh, args.mesh);
@@ -448,8 +497,11 @@ int run_compare(const CompareArgs& args) {
     if (models.size() < 2 && args.reference.empty())
       throw dmvr::Error(args.scene + ": with one model, compare needs --reference");
   }
-  const dmvr::rpu::RtlOptions rtl = rtl_options(
-      args.rtl, args.config, std::find(models.begin(), models.end(), "rtl") != models.end());
+  const bool rtl_runs = std::find(models.begin(), models.end(), "rtl") != models.end();
+  dmvr::FixedScanUnit rtl_unit;
+  dmvr::rpu::RtlOptions rtl;
+  if (scene.surface) rtl_unit = surface_rtl_unit(args.rtl, scene, rtl_runs);
+  else rtl = rtl_options(args.rtl, args.config, rtl_runs);
   std::vector<std::pair<std::string, dmvr::Image>> images;
   if (!args.reference.empty()) {
     dmvr::Image ref = dmvr::read_image(args.reference);
@@ -464,7 +516,7 @@ int run_compare(const CompareArgs& args) {
   if (scene.surface) {
     const dmvr::SurfaceInputs inputs = dmvr::load_surface(scene);
     for (std::size_t i = 0; i < models.size(); ++i) {
-      dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs, scan_models[i]);
+      dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs, scan_models[i], rtl_unit);
       warn_of_saturation(r, scene);
       stats[models[i]] = surface_stats_json(r, scene, models[i]);
       images.emplace_back(models[i], std::move(r.image));

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -208,9 +209,9 @@ TEST_F(Cli, ABadVolumeFileIsNamedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(path("stats.json")));
 }
 
-// A displacement scene renders with the float and the fixed model to an image, a PLY mesh of
-// the displaced surface and statistics; the models and options that do not apply to it are
-// refused by name, with no output.
+// A displacement scene renders with the float, fixed and rtl models to an image, a PLY mesh of
+// the displaced surface and statistics, rtl byte for byte as fixed; the models and options that
+// do not apply to it are refused by name, with no output.
 TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   const std::string scene = write_scene("d.json", R"({
     "surface": {"base": "icosphere", "level": 2, "map": {"synthetic": "waves", "size": 64},
@@ -245,18 +246,36 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   EXPECT_EQ(body, vertices * 48 + faces * 13);
 
   const CommandResult fixed = run("render " + scene + " --model fixed -o " + path("f.png") +
-                                  " --stats " + path("f.json"));
+                                  " --mesh " + path("f.ply") + " --stats " + path("f.json"));
   ASSERT_EQ(fixed.status, 0) << fixed.output;
   const auto fixed_stats = nlohmann::json::parse(std::ifstream(path("f.json")));
   EXPECT_EQ(fixed_stats["model"], "fixed");
   EXPECT_EQ(fixed_stats["saturated_values"], 0);
   EXPECT_EQ(fixed_stats["base_triangles"], 320);
 
+  // The RTL unit gives the fixed model's mesh and image, byte for byte, and its cycles.
+  const CommandResult rtl = run("render " + scene + " --model rtl --memory-latency 5 -o " +
+                                path("r.png") + " --mesh " + path("r.ply") + " --stats " +
+                                path("r.json"));
+  ASSERT_EQ(rtl.status, 0) << rtl.output;
+  const auto bytes = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(path("r.ply")), bytes(path("f.ply")));
+  EXPECT_EQ(bytes(path("r.png")), bytes(path("f.png")));
+  const auto rtl_stats = nlohmann::json::parse(std::ifstream(path("r.json")));
+  EXPECT_EQ(rtl_stats["model"], "rtl");
+  EXPECT_EQ(rtl_stats["rows"], fixed_stats["rows"]);
+  EXPECT_EQ(rtl_stats["scanned_triangles"], fixed_stats["scanned_triangles"]);
+  EXPECT_GT(rtl_stats["cycles"].get<double>(), rtl_stats["unit_points"].get<double>());
+
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
-           {"--model rtl", {"float and fixed models", "'rtl'"}},
-           {"--model exact", {"float and fixed models", "'exact'"}},
+           {"--model exact", {"float, fixed and rtl models", "'exact'"}},
            {"--model fixed --config narrow", {"--config narrow", "one set"}},
-           {"--memory sdram", {"need the rtl model"}}}) {
+           {"--memory-latency 4", {"need the rtl model"}},
+           {"--model rtl --memory sdram", {"are for volume scenes"}},
+           {"--model rtl --ray-slots 2", {"are for volume scenes"}}}) {
     SCOPED_TRACE(args);
     const CommandResult bad = run("render " + scene + " -o " + path("x.png") + " --mesh " +
                                   path("x.ply") + " " + args);
@@ -274,6 +293,12 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   EXPECT_FALSE(fs::exists(path("x.png")));
   // compare: one model against a reference, or float against fixed by default; sweep refuses.
   EXPECT_EQ(run("compare " + scene + " --models fixed").status, 1);
+  const CommandResult fixed_rtl =
+      run("compare " + scene + " --models fixed,rtl --json " + path("fr.json"));
+  ASSERT_EQ(fixed_rtl.status, 0) << fixed_rtl.output;
+  EXPECT_EQ(
+      nlohmann::json::parse(std::ifstream(path("fr.json")))["pairs"][0]["identical_fraction"],
+      1.0);
   const CommandResult cmp = run("compare " + scene + " --models float --reference " +
                                 path("d.png") + " --json " + path("c.json"));
   ASSERT_EQ(cmp.status, 0) << cmp.output;

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -61,10 +62,23 @@ DisplacedMesh scan_displace(
 // The fixed model (docs/interfaces.md §12.5): the same geometry stage in double, the vertices
 // quantised to the unit's formats (dmvr/fixed/displace_formats.h), the unit in integers. Its
 // points are the integer H, and `to_double` gives them as a DisplacedMesh, exactly.
-FixedDisplacedMesh scan_displace_fixed(
+// fixed_scan_input is its first half, the unit's input (the settings point into `map`).
+struct FixedScanInput {
+  std::vector<std::array<FixedScanVertex, 3>> triangles;
+  FixedScanSettings settings;
+};
+// The fixed unit itself, given the input: the model's (scan_displace_unit) by default, or the
+// RTL's (dmvr render --model rtl); its counts go into the stats.
+using FixedScanUnit = std::function<FixedScanStream(const FixedScanInput&, ScanStats&)>;
+FixedScanInput fixed_scan_input(
     const TriangleMesh& base, const DisplacementMap& map, double scale, const ClipCamera& camera,
     ScanStats* stats = nullptr,
     TextureInterpolation texture_interpolation = TextureInterpolation::perspective);
+FixedDisplacedMesh scan_displace_fixed(
+    const TriangleMesh& base, const DisplacementMap& map, double scale, const ClipCamera& camera,
+    ScanStats* stats = nullptr,
+    TextureInterpolation texture_interpolation = TextureInterpolation::perspective,
+    const FixedScanUnit& unit = {});
 DisplacedMesh to_double(const FixedDisplacedMesh& mesh);
 
 // World positions of a displaced mesh's points (clip_from_world inverted), for the second pass.

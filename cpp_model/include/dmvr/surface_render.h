@@ -46,11 +46,12 @@ struct SurfaceResult {
 };
 
 // The model of the scan unit; bump mapping, the reference and the second pass are float in
-// both.
-enum class ScanModel { floating, fixed };
+// all. rtl runs the fixed model's geometry stage and join around `rtl_unit`, the RTL's unit.
+enum class ScanModel { floating, fixed, rtl };
 
 SurfaceResult render_surface(const Scene& scene, const SurfaceInputs& inputs,
-                             ScanModel model = ScanModel::floating);
+                             ScanModel model = ScanModel::floating,
+                             const FixedScanUnit& rtl_unit = {});
 SurfaceResult render_surface(const Scene& scene,
                              ScanModel model = ScanModel::floating);  // loads, then renders
 

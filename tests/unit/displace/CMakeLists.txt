@@ -43,3 +43,38 @@ target_include_directories(test_dmvr_displace_divider PRIVATE ${divider_gen}
   ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_displace_divider TOP dmvr_displace_divider
   PARAMS DividendBits=51 DivisorBits=27 QuotBits=25 SideWidth=9 SOURCES ${divider_rtl})
+
+# dmvr_displace_point (hdl/displace) against dmvr::fixed_scan_sample() and
+# dmvr::fixed_displace_sample(): the default FIFOs and the smallest.
+set(point_rtl hdl/pkg/dmvr_displace_pkg.sv hdl/common/dmvr_fifo_sync.sv
+  hdl/common/dmvr_skid_buffer.sv hdl/displace/dmvr_displace_divider.sv
+  hdl/displace/dmvr_displace_point.sv)
+dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_point PREFIX Vdmvr_displace_point TRACE
+  PARAMS TagBits=16 SOURCES ${point_rtl})
+dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_point PREFIX Vdmvr_displace_point_small TRACE
+  PARAMS TagBits=16 CtxDepth=2 PendDepth=2 SOURCES ${point_rtl})
+dmvr_add_unit_test(dmvr_displace_point LIBRARIES dmvr_rtl_displace
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_point.cpp TIMEOUT 600)
+target_include_directories(test_dmvr_displace_point PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+
+# dmvr_displace_edge_walker (hdl/displace) against dmvr::fixed_edge_ends() and
+# dmvr::fixed_edge_walk().
+set(walker_rtl hdl/pkg/dmvr_displace_pkg.sv hdl/displace/dmvr_displace_edge_walker.sv)
+dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_edge_walker PREFIX Vdmvr_displace_edge_walker
+  TRACE SOURCES ${walker_rtl})
+dmvr_add_unit_test(dmvr_displace_edge_walker LIBRARIES dmvr_rtl_displace
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_edge_walker.cpp TIMEOUT 300)
+target_include_directories(test_dmvr_displace_edge_walker PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+dmvr_add_synth(dmvr_displace_edge_walker TOP dmvr_displace_edge_walker SOURCES ${walker_rtl})
+
+# dmvr_displace_scan (hdl/displace: the control, the walkers, the point unit, the emitter)
+# against dmvr::scan_displace_unit(), through the driver of dmvr render --model rtl
+# (sim/displace, which verilates it).
+dmvr_add_unit_test(dmvr_displace_scan LIBRARIES dmvr_rtl_displace_scan dmvr_displace_sim
+  TIMEOUT 900 DEFINITIONS DMVR_SHARED_DATA="${DMVR_SHARED_DATA}"
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_scan.cpp)
+target_include_directories(test_dmvr_displace_scan PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+# The whole unit (which holds the point datapath) for xc7 only: about 7 minutes, and xcv's run
+# adds as much again to CI (docs/displacement.md has both).
+dmvr_add_synth(dmvr_displace_scan TOP dmvr_displace_scan FAMILIES xc7
+  SOURCES ${DMVR_DISPLACE_SCAN_HDL})

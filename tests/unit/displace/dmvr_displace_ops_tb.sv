@@ -17,7 +17,11 @@ module dmvr_displace_ops_tb (
   output logic signed [63:0] bilinear_o,
   output logic signed [63:0] component_o,
   output logic signed [63:0] tap_floor_o,
-  output logic signed [63:0] tap_weight_o
+  output logic signed [63:0] tap_weight_o,
+  output logic signed [63:0] centre_o,
+  output logic signed [63:0] first_centre_above_o,
+  output logic signed [63:0] last_centre_below_o,
+  output logic signed [63:0] unwrap_step_o
 );
 
   assign lerp_o       = dmvr_displace_pkg::displace_lerp(a_i, b_i, c_i);
@@ -25,6 +29,10 @@ module dmvr_displace_ops_tb (
   assign component_o  = dmvr_displace_pkg::displace_component(a_i, b_i, c_i);
   assign tap_floor_o  = dmvr_displace_pkg::displace_tap_floor(a_i, b_i);
   assign tap_weight_o = dmvr_displace_pkg::displace_tap_weight(a_i, b_i);
+  assign centre_o             = dmvr_displace_pkg::displace_centre(a_i);
+  assign first_centre_above_o = dmvr_displace_pkg::displace_first_centre_above(a_i);
+  assign last_centre_below_o  = dmvr_displace_pkg::displace_last_centre_below(a_i, b_i);
+  assign unwrap_step_o        = dmvr_displace_pkg::displace_unwrap_step(a_i, b_i);
 
 endmodule
 

@@ -28,6 +28,7 @@ class Ops {
  public:
   struct Out {
     int64_t lerp, bilinear, component, tap_floor, tap_weight;
+    int64_t centre, first_centre_above, last_centre_below, unwrap_step;
   };
   Out eval(int64_t a, int64_t b, int64_t c, int64_t d = 0, int64_t e = 0, int64_t f = 0) {
     m_->a_i = static_cast<uint64_t>(a);
@@ -38,8 +39,11 @@ class Ops {
     m_->f_i = static_cast<uint64_t>(f);
     m_->eval();
     auto s = [](uint64_t x) { return static_cast<int64_t>(x); };
-    return {s(m_->lerp_o), s(m_->bilinear_o), s(m_->component_o), s(m_->tap_floor_o),
-            s(m_->tap_weight_o)};
+    return {s(m_->lerp_o),          s(m_->bilinear_o),
+            s(m_->component_o),     s(m_->tap_floor_o),
+            s(m_->tap_weight_o),    s(m_->centre_o),
+            s(m_->first_centre_above_o), s(m_->last_centre_below_o),
+            s(m_->unwrap_step_o)};
   }
 
  private:
@@ -91,6 +95,26 @@ TEST(DisplacePkg, OperationsEqualTheirTwins) {
         << "displace_tap_floor(" << coordinate << ", " << side << ")";
     ASSERT_EQ(taps.tap_weight, dmvr::displace_tap_weight(coordinate, side))
         << "displace_tap_weight(" << coordinate << ", " << side << ")";
+    // Pixels: positions over the guard band, near centres and edges; image sides 1..8192.
+    const int screen = kDisplaceFormats.screen_bits;
+    const int64_t screen_max = (int64_t{1} << (screen - 1)) - 1;
+    const int64_t position = rng.percent(30) ? (signed_bits(rng, 12) & ~int64_t{255}) +
+                                                   128 + static_cast<int64_t>(rng.below(3)) - 1
+                                             : pick(-screen_max - 1, screen_max,
+                                                    signed_bits(rng, screen));
+    const int64_t image = pick(1, kDisplaceFormats.max_side,
+                               1 + static_cast<int64_t>(rng.below(kDisplaceFormats.max_side)));
+    const int64_t index = signed_bits(rng, 18);
+    const Ops::Out px = ops.eval(position, image, 0);
+    ASSERT_EQ(ops.eval(index, 0, 0).centre, dmvr::displace_centre(index)) << index;
+    ASSERT_EQ(px.first_centre_above, dmvr::displace_first_centre_above(position)) << position;
+    ASSERT_EQ(px.last_centre_below, dmvr::displace_last_centre_below(position, image))
+        << position << ", " << image;
+    const int64_t u_a = pick(-unit_max - 1, unit_max, signed_bits(rng, unit));
+    const int64_t u_b = rng.percent(50) ? u_a + signed_bits(rng, kDisplaceFormats.unit_frac + 1)
+                                        : pick(-unit_max - 1, unit_max, signed_bits(rng, unit));
+    ASSERT_EQ(ops.eval(u_a, u_b, 0).unwrap_step, dmvr::displace_unwrap_step(u_a, u_b))
+        << u_a << ", " << u_b;
   }
 }
 

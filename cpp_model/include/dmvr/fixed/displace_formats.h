@@ -23,7 +23,8 @@ namespace dmvr {
   X(lerp_bits, LERP_BITS, 24)           /* t of the edge walker and the span, u0.24 */     \
   X(texel_bits, TEXEL_BITS, 16)         /* the map's texels, d = texel / (2^16 - 1) */     \
   X(bilinear_bits, BILINEAR_BITS, 12)   /* the sampler's weights */                        \
-  X(map_side_bits, MAP_SIDE_BITS, 14)   /* map width and height up to 2^14 */
+  X(map_side_bits, MAP_SIDE_BITS, 14)   /* map width and height up to 2^14 */                \
+  X(tex_coord_bits, TEX_COORD_BITS, 28) /* u, v, u·q, v·q unwrapped: UNIT_BITS + 1 */
 
 struct DisplaceFormats {
 #define DMVR_DISPLACE_FORMAT_MEMBER(member, constant, value) int member = value;
@@ -49,6 +50,30 @@ int64_t displace_round_quotient(int64_t num, int64_t den);
 // u = floor(uq·2^UNIT_FRAC_BITS / q), q > 0, saturated to UNIT_BITS: the texture coordinate
 // of a point from its homogeneous one, the division per point of perspective-correct mapping.
 int64_t displace_divide(int64_t uq, int64_t q);
+
+// Pixel rows and columns, on the sub-pixel grid: the centre of row or column i, the first i
+// whose centre lies strictly above lo (at least 0), and the last strictly below hi (at most
+// side - 1).
+constexpr int64_t displace_centre(int64_t i) {
+  const int frac = kDisplaceFormats.screen_frac;
+  return i * (int64_t{1} << frac) + (int64_t{1} << (frac - 1));
+}
+constexpr int64_t displace_first_centre_above(int64_t lo) {
+  const int frac = kDisplaceFormats.screen_frac;
+  const int64_t i = asr_trn(lo - (int64_t{1} << (frac - 1)), static_cast<unsigned>(frac)) + 1;
+  return i < 0 ? 0 : i;
+}
+constexpr int64_t displace_last_centre_below(int64_t hi, int64_t side) {
+  const int frac = kDisplaceFormats.screen_frac;
+  const int64_t i = -asr_trn((int64_t{1} << (frac - 1)) - hi, static_cast<unsigned>(frac)) - 1;
+  return i > side - 1 ? side - 1 : i;
+}
+
+// The periods b's u moves by to come within half a period of a's (a wrapping map): -1, 0, 1.
+constexpr int64_t displace_unwrap_step(int64_t a_u, int64_t b_u) {
+  const int64_t half = int64_t{1} << (kDisplaceFormats.unit_frac - 1);
+  return b_u - a_u > half ? -1 : b_u - a_u < -half ? 1 : 0;
+}
 
 // The sampler: d of the map at (u, v), both UNIT_BITS.UNIT_FRAC_BITS, bilinear between the four
 // texels around, taps as the float model's (texel i at (i + 0.5) / side), u wrapping or

@@ -1,0 +1,228 @@
+// Unit test: hdl/displace/dmvr_displace_scan.sv against dmvr::scan_displace_unit()
+// (cpp_model/include/dmvr/fixed/scan_displace.h), bit-exact: the same points (H, role,
+// crossing) and the same triangles (point numbers, turned as the base) in the same order, and
+// the same counts of scanned and degenerate triangles and rows; driven by
+// dmvr/displace/scan_driver.h (as dmvr render --model rtl is) with and without random source
+// idles, output stalls and texture latencies. Inputs: a displaced icosphere from random views
+// (perspective and parallel, both texture interpolations, image sizes 5 to 90); the teapot,
+// whose poles have joined vertices; random triangles with coincident vertices, vertices at the
+// same place, on row and pixel centres, flat and sliver triangles and a vertex at the guard
+// band. Also: a row longer than the emitter's chains raises overflow_o. Each run prints its
+// cycles per triangle and per point.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Vdmvr_displace_scan.h"
+#include "Vdmvr_displace_scan_small.h"
+#include "dmvr/displace/scan_driver.h"
+#include "dmvr/fixed/scan_displace.h"
+#include "dmvr/harness/random.h"
+#include "dmvr/harness/simulation.h"
+#include "dmvr/harness/trace.h"
+#include "dmvr/mesh.h"
+#include "dmvr/scan_displace.h"
+#include "dmvr/surface_render.h"
+#include "dmvr/view.h"
+#include "scan_beats.h"
+#include "unit_test.h"
+
+namespace {
+
+using dmvr::FixedScanInput;
+using dmvr::FixedScanVertex;
+using dmvr::displace::ScanDriveOptions;
+using dmvr::displace::ScanDriveResult;
+using dmvr::sim::Rng;
+
+struct Traffic {
+  const char* name;
+  ScanDriveOptions options;
+};
+const std::vector<Traffic> kTraffic = {
+    {"fast", {.texture_latency = 1}},
+    {"stalls", {.texture_latency = 2, .texture_jitter = 8, .idle_percent = 30,
+                .stall_percent = 30, .request_stall_percent = 20}},
+};
+
+struct Totals {
+  std::uint64_t triangles = 0, points = 0, cycles = 0;
+};
+
+// Runs the input through the unit and expects the model's stream and counts.
+ScanDriveResult expect_model(dmvr::sim::Clocked<Vdmvr_displace_scan>& sim,
+                             const std::string& label, const FixedScanInput& in,
+                             ScanDriveOptions options, Rng& rng, Totals& totals) {
+  dmvr::FixedScanStream model;
+  dmvr::ScanStats stats;
+  dmvr::scan_displace_unit(in.triangles, in.settings, model, stats);
+  options.seed = rng.next();
+  const ScanDriveResult r = dmvr::displace::drive_scan_unit(sim, in, options);
+  EXPECT_FALSE(r.error) << label;
+  EXPECT_FALSE(r.overflow) << label;
+  EXPECT_EQ(r.scanned, stats.scanned_triangles) << label;
+  EXPECT_EQ(r.degenerate, stats.degenerate_triangles) << label;
+  EXPECT_EQ(r.rows, stats.rows) << label;
+  EXPECT_EQ(r.stream.points.size(), model.points.size()) << label;
+  EXPECT_EQ(r.stream.triangles.size(), model.triangles.size()) << label;
+  for (std::size_t k = 0; k < std::min(r.stream.points.size(), model.points.size()); ++k) {
+    const auto& a = r.stream.points[k];
+    const auto& b = model.points[k];
+    if (a.point != b.point || a.role != b.role || a.crossing != b.crossing) {
+      ADD_FAILURE() << label << ": point " << k << " is role " << static_cast<int>(a.role)
+                    << " crossing " << a.crossing << " H (" << a.point[0] << ", " << a.point[1]
+                    << ", " << a.point[2] << ", " << a.point[3] << "), the model's role "
+                    << static_cast<int>(b.role) << " crossing " << b.crossing << " H ("
+                    << b.point[0] << ", " << b.point[1] << ", " << b.point[2] << ", "
+                    << b.point[3] << ")";
+      break;
+    }
+  }
+  for (std::size_t k = 0; k < std::min(r.stream.triangles.size(), model.triangles.size());
+       ++k) {
+    if (r.stream.triangles[k] != model.triangles[k]) {
+      const auto& a = r.stream.triangles[k];
+      const auto& b = model.triangles[k];
+      ADD_FAILURE() << label << ": triangle " << k << " is (" << a[0] << ", " << a[1] << ", "
+                    << a[2] << "), the model's (" << b[0] << ", " << b[1] << ", " << b[2] << ")";
+      break;
+    }
+  }
+  totals.triangles += in.triangles.size();
+  totals.points += r.stream.points.size();
+  totals.cycles += r.cycles;
+  return r;
+}
+
+void report(const std::string& what, const Totals& t) {
+  std::printf("%s: %llu triangles, %llu points, %llu cycles: %.1f cycles per triangle, %.2f "
+              "per point\n",
+              what.c_str(), static_cast<unsigned long long>(t.triangles),
+              static_cast<unsigned long long>(t.points),
+              static_cast<unsigned long long>(t.cycles),
+              static_cast<double>(t.cycles) / static_cast<double>(t.triangles),
+              static_cast<double>(t.cycles) / static_cast<double>(t.points));
+}
+
+class DisplaceScan : public ::testing::TestWithParam<Traffic> {
+ protected:
+  std::string name_ = dmvr::unit::current_test_name();
+  Rng rng_{dmvr::sim::test_seed(name_)};
+  dmvr::sim::Clocked<Vdmvr_displace_scan> sim_{name_, rng_.next(),
+                                               dmvr::sim::TraceRequest::from_env(name_)};
+  Totals totals_;
+};
+
+TEST_P(DisplaceScan, SphereFromRandomViews) {
+  const dmvr::TriangleMesh sphere = dmvr::make_icosphere(2);
+  dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("waves", 32);
+  map.wrap_u = true;
+  const auto fraction = [&] { return rng_.below(1000) / 1000.0; };
+  for (unsigned view = 0; view < 12; ++view) {
+    dmvr::CameraSpec c;
+    c.projection = rng_.percent(30) ? dmvr::Projection::parallel : dmvr::Projection::perspective;
+    c.azimuth_deg = -180.0 + 360.0 * fraction();
+    c.elevation_deg = -89.0 + 178.0 * fraction();
+    c.distance = 1.5 + 3.0 * fraction();
+    c.width = 5 + static_cast<int>(rng_.below(86));
+    c.height = 5 + static_cast<int>(rng_.below(86));
+    const double scale = 0.3 * fraction();
+    const dmvr::ClipCamera cam =
+        dmvr::make_clip_camera(dmvr::make_view(c, glm::dvec3(0.0), 1.0 + scale));
+    const auto interpolation = rng_.percent(50) ? dmvr::TextureInterpolation::perspective
+                                                : dmvr::TextureInterpolation::screen;
+    expect_model(sim_, "view " + std::to_string(view),
+                 dmvr::fixed_scan_input(sphere, map, scale, cam, nullptr, interpolation),
+                 GetParam().options, rng_, totals_);
+  }
+  report(std::string("sphere, ") + GetParam().name, totals_);
+}
+
+TEST_P(DisplaceScan, TeapotWithJoinedVertices) {
+  const dmvr::TriangleMesh teapot = dmvr::load_bezier_patches(
+      std::string(DMVR_SHARED_DATA) + "/meshes/newell_teapot.txt", 3);
+  const dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("bumps", 16);
+  dmvr::CameraSpec c;
+  c.azimuth_deg = 30.0;
+  c.elevation_deg = 60.0;
+  c.width = 48;
+  c.height = 40;
+  const dmvr::ClipCamera cam =
+      dmvr::make_clip_camera(dmvr::make_view(c, glm::dvec3(0.0), 1.05));
+  const FixedScanInput in = dmvr::fixed_scan_input(teapot, map, 0.05, cam);
+  unsigned two_at_one_place = 0;  // the poles' triangles
+  for (const auto& t : in.triangles)
+    for (int k = 0; k < 3; ++k)
+      two_at_one_place += t[k].sx == t[(k + 1) % 3].sx && t[k].sy == t[(k + 1) % 3].sy;
+  ASSERT_GT(two_at_one_place, 10u);
+  expect_model(sim_, "teapot", in, GetParam().options, rng_, totals_);
+  report(std::string("teapot, ") + GetParam().name, totals_);
+}
+
+// Random triangles on a small image, with the unit's corner cases made common.
+TEST_P(DisplaceScan, RandomTriangles) {
+  std::vector<std::uint16_t> texels(7 * 5);
+  for (std::uint16_t& t : texels) t = static_cast<std::uint16_t>(rng_.bits(16));
+  FixedScanInput in;
+  in.settings = {.width = 24, .height = 20, .perspective = true,
+                 .map = {texels.data(), 7, 5, true}};
+  const int64_t unit = dmvr::unit::kUnitOne;
+  const auto pick = [&](int64_t lo, int64_t hi) { return dmvr::unit::pick(rng_, lo, hi); };
+  const auto vertex = [&] {
+    FixedScanVertex v{};
+    v.sx = pick(-8 * 256, 32 * 256);
+    v.sy = pick(-8 * 256, 28 * 256);
+    if (rng_.percent(20)) v.sy = (v.sy & ~int64_t{255}) | 128;  // on a row centre
+    if (rng_.percent(10)) v.sx = (v.sx & ~int64_t{255}) | 128;
+    v.z = pick(-unit, unit);
+    v.q = pick(1, unit);
+    v.u = pick(0, unit);
+    v.v = pick(0, unit);
+    for (int64_t& m : v.maximal) m = pick(-(int64_t{1} << 34), int64_t{1} << 34);
+    return v;
+  };
+  for (unsigned k = 0; k < 400; ++k) {
+    std::array<FixedScanVertex, 3> t{vertex(), vertex(), vertex()};
+    switch (rng_.below(6)) {
+      case 0: t[1] = t[0]; break;                                  // coincident
+      case 1: t[1].sx = t[0].sx, t[1].sy = t[0].sy; break;          // the same place
+      case 2: t[2].sy = t[1].sy; break;                             // flat
+      case 3:                                                       // a sliver
+        t[2].sx = t[0].sx + (t[1].sx - t[0].sx) / 2;
+        t[2].sy = t[0].sy + (t[1].sy - t[0].sy) / 2 + 1;
+        break;
+      case 4: t[0].sx = -(int64_t{1} << 24); break;                 // at the guard band
+      default: break;
+    }
+    in.triangles.push_back(t);
+  }
+  expect_model(sim_, "random", in, GetParam().options, rng_, totals_);
+  report(std::string("random, ") + GetParam().name, totals_);
+}
+
+INSTANTIATE_TEST_SUITE_P(Traffic, DisplaceScan, ::testing::ValuesIn(kTraffic),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// A row longer than the emitter's chains: overflow_o, which makes the host refuse the mesh.
+TEST(DisplaceScanLimits, RowLongerThanTheChainsOverflows) {
+  const std::string name = dmvr::unit::current_test_name();
+  dmvr::sim::Clocked<Vdmvr_displace_scan_small> sim(name, dmvr::sim::test_seed(name));
+  std::vector<std::uint16_t> texels(4, 1000);
+  FixedScanInput in;
+  in.settings = {.width = 64, .height = 8, .perspective = false,
+                 .map = {texels.data(), 2, 2, false}};
+  FixedScanVertex a{}, b{}, c{};
+  a.sx = 0, a.sy = 0, b.sx = 60 * 256, b.sy = 4 * 256, c.sx = 0, c.sy = 8 * 256;
+  for (FixedScanVertex* v : {&a, &b, &c}) v->q = dmvr::unit::kUnitOne;
+  in.triangles = {{a, c, b}};
+  EXPECT_TRUE(dmvr::displace::drive_scan_unit(sim, in).overflow);
+  in.triangles = {{a, c, {.sx = 8 * 256, .sy = 4 * 256, .q = dmvr::unit::kUnitOne}}};
+  EXPECT_FALSE(dmvr::displace::drive_scan_unit(sim, in).overflow) << "a small one, after reset";
+}
+
+}  // namespace
