@@ -56,6 +56,8 @@ module dmvr_displace_edge_walker #(
   localparam int unsigned PF = dmvr_displace_pkg::SCREEN_FRAC_BITS;
   localparam int unsigned UF = dmvr_displace_pkg::UNIT_FRAC_BITS;
   localparam int unsigned TB = dmvr_displace_pkg::TEX_COORD_BITS;
+  // One period of u.
+  localparam logic signed [TB-1:0] UnitOne = 1 << UF;
   localparam int unsigned UB = dmvr_displace_pkg::UNIT_BITS;
   localparam int unsigned HB = dmvr_displace_pkg::HOMOG_BITS;
   localparam int unsigned CW = SB - PF + 2;  // a row or column index before clamping, signed
@@ -83,27 +85,22 @@ module dmvr_displace_edge_walker #(
                  ~f[KeyBits - HB - 1], f[KeyBits - 2 * HB +: HB - 1],
                  ~f[KeyBits - 1], f[KeyBits - HB +: HB - 1]};
   endfunction
-  always_comb begin
-    logic signed [1:0] step;
-    logic signed [TB-1:0] period;
-    if (order_key(in_b[KeyBits-1:0]) < order_key(in_a[KeyBits-1:0])) begin
-      lo = in_b;
-      hi = in_a;
-    end else begin
-      lo = in_a;
-      hi = in_b;
-    end
-    step = wrap_u_i ? 2'(dmvr_displace_pkg::displace_unwrap_step(64'(lo.u), 64'(hi.u))) : 2'sd0;
-    period = perspective_i ? TB'(hi.q) : TB'(1 << UF);
-    hi_unwrapped = hi;
-    if (step > 0) begin
-      hi_unwrapped.u  = hi.u + TB'(1 << UF);
-      hi_unwrapped.uq = hi.uq + period;
-    end else if (step < 0) begin
-      hi_unwrapped.u  = hi.u - TB'(1 << UF);
-      hi_unwrapped.uq = hi.uq - period;
-    end
-  end
+  // Continuous assignments: with these in one always_comb (lo and hi as block variables, the
+  // unwrap as field writes), the xc7 netlist ran the unit test into its watchdog once in six
+  // (idle10_stall90) while the RTL passed; the cause was not isolated.
+  logic                 swap;
+  logic signed [1:0]    unwrap_step;
+  logic signed [TB-1:0] period, hi_u, hi_uq;
+  assign swap = order_key(in_b[KeyBits-1:0]) < order_key(in_a[KeyBits-1:0]);
+  assign lo   = swap ? in_b : in_a;
+  assign hi   = swap ? in_a : in_b;
+  assign unwrap_step = wrap_u_i ? 2'(dmvr_displace_pkg::displace_unwrap_step(64'(lo.u),
+                                                                             64'(hi.u))) : 2'sd0;
+  assign period = perspective_i ? TB'(hi.q) : UnitOne;
+  assign hi_u   = unwrap_step > 0 ? hi.u + UnitOne : unwrap_step < 0 ? hi.u - UnitOne : hi.u;
+  assign hi_uq  = unwrap_step > 0 ? hi.uq + period : unwrap_step < 0 ? hi.uq - period : hi.uq;
+  assign hi_unwrapped = {hi.v, hi_u, hi.mw, hi.mz, hi.my, hi.mx, hi.vq, hi_uq, hi.q, hi.z, hi.sy,
+                         hi.sx};
 
   // ---- state ----
   typedef enum logic [1:0] {

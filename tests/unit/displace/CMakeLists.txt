@@ -58,11 +58,18 @@ dmvr_add_unit_test(dmvr_displace_point LIBRARIES dmvr_rtl_displace
 target_include_directories(test_dmvr_displace_point PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 
 # dmvr_displace_edge_walker (hdl/displace) against dmvr::fixed_edge_ends() and
-# dmvr::fixed_edge_walk().
+# dmvr::fixed_edge_walk(), and its xc7 netlist.
 set(walker_rtl hdl/pkg/dmvr_displace_pkg.sv hdl/displace/dmvr_displace_edge_walker.sv)
 dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_edge_walker PREFIX Vdmvr_displace_edge_walker
   TRACE SOURCES ${walker_rtl})
+set(walker_defs)
+if(DMVR_NETLIST_TESTS)
+  dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_edge_walker PREFIX
+    Vdmvr_displace_edge_walker_netlist NETLIST xc7 SOURCES ${walker_rtl})
+  set(walker_defs DMVR_NETLIST)
+endif()
 dmvr_add_unit_test(dmvr_displace_edge_walker LIBRARIES dmvr_rtl_displace
+  DEFINITIONS ${walker_defs}
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_edge_walker.cpp TIMEOUT 300)
 target_include_directories(test_dmvr_displace_edge_walker PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 dmvr_add_synth(dmvr_displace_edge_walker TOP dmvr_displace_edge_walker SOURCES ${walker_rtl})

@@ -4,7 +4,8 @@
 // ordered ends a_o, b_o whenever a crossing goes out; with random load idles and sink stalls.
 // Edges of every kind: random and steep, flat, horizontal (on a row centre and not), vertical,
 // through pixel centres, a point, within a pixel, off the image on each side and at the guard
-// band; both orders of the ends; u either side of a wrap; images from 1x1 to the largest.
+// band; both orders of the ends; u either side of a wrap; images from 1x1 to the largest. Also
+// on the Yosys xc7 netlist.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -15,6 +16,9 @@
 #include <vector>
 
 #include "Vdmvr_displace_edge_walker.h"
+#ifdef DMVR_NETLIST
+#include "Vdmvr_displace_edge_walker_netlist.h"
+#endif
 #include "dmvr/fixed/displace_formats.h"
 #include "dmvr/fixed/scan_displace.h"
 #include "dmvr/harness/failure.h"
@@ -86,6 +90,14 @@ Beat decode(const Bits& bits) {
   return b;
 }
 
+std::string describe(const FixedSample& s) {
+  std::ostringstream os;
+  os << "{sx " << s.sx << ", sy " << s.sy << ", z " << s.z << ", q " << s.q << ", uq " << s.uq
+     << ", vq " << s.vq << ", u " << s.u << ", v " << s.v << ", H of Q (" << s.maximal[0] << " "
+     << s.maximal[1] << " " << s.maximal[2] << " " << s.maximal[3] << ")}";
+  return os.str();
+}
+
 // An edge's ends, one of the kinds in the header.
 std::pair<FixedSample, FixedSample> random_edge(Rng& rng, int width, int height) {
   const int64_t reach = rng.percent(70) ? int64_t{std::max(width, height) + 4} << 8
@@ -113,20 +125,18 @@ std::pair<FixedSample, FixedSample> random_edge(Rng& rng, int width, int height)
   return {a, b};
 }
 
-class EdgeWalker : public ::testing::TestWithParam<dmvr::sim::TrafficProfile> {};
-
-TEST_P(EdgeWalker, MatchesModel) {
+template <class V>
+void walk_edges(const char* point_name, const dmvr::sim::TrafficProfile& traffic,
+                unsigned edges_per_frame) {
   struct Point {
     const char* name;
-    std::unique_ptr<dmvr::sim::Clocked<Vdmvr_displace_edge_walker>> (*make)(const std::string&,
-                                                                            std::uint64_t);
+    std::unique_ptr<dmvr::sim::Clocked<V>> (*make)(const std::string&, std::uint64_t);
   };
-  const Point point{"rtl", [](const std::string& name, std::uint64_t seed) {
-                      return std::make_unique<dmvr::sim::Clocked<Vdmvr_displace_edge_walker>>(
+  const Point point{point_name, [](const std::string& name, std::uint64_t seed) {
+                      return std::make_unique<dmvr::sim::Clocked<V>>(
                           name, seed, dmvr::sim::TraceRequest::from_env(name));
                     }};
-  const dmvr::sim::TrafficProfile& traffic = GetParam();
-  Bench<dmvr::sim::Clocked<Vdmvr_displace_edge_walker>> bench(kUnit, point, traffic.name);
+  Bench<dmvr::sim::Clocked<V>> bench(kUnit, point, traffic.name);
   Rng& rng = bench.rng;
   auto& sim = *bench.dut;
   for (unsigned frame = 0; frame < 6; ++frame) {
@@ -148,7 +158,8 @@ TEST_P(EdgeWalker, MatchesModel) {
     // A culled column crossing costs a cycle with nothing out: up to a row of the image.
     dmvr::sim::Watchdog watchdog(label, 100 + width);
     std::vector<std::pair<FixedSample, FixedSample>> edges, ordered;
-    for (unsigned k = 0; k < 300; ++k) edges.push_back(random_edge(rng, width, height));
+    for (unsigned k = 0; k < edges_per_frame; ++k)
+      edges.push_back(random_edge(rng, width, height));
     std::size_t next = 0, walking = 0;  // edges loaded, the edge whose crossings go out
     bool load_valid = false;
     std::uint64_t crossings = 0;
@@ -183,10 +194,12 @@ TEST_P(EdgeWalker, MatchesModel) {
         if (!beat.end) {
           const FixedSample a = dmvr::unit::get_sample(dmvr::unit::from_port(sim->a_o, kSampleBits), 0);
           const FixedSample b = dmvr::unit::get_sample(dmvr::unit::from_port(sim->b_o, kSampleBits), 0);
-          if (!dmvr::unit::same_sample(a, ordered.at(walking).first) ||
-              !dmvr::unit::same_sample(b, ordered.at(walking).second))
+          const auto& [model_a, model_b] = ordered.at(walking);
+          if (!dmvr::unit::same_sample(a, model_a) || !dmvr::unit::same_sample(b, model_b))
             dmvr::sim::fail(label, sim.cycle(),
-                            "edge " + std::to_string(walking) + ": the ordered ends differ");
+                            "edge " + std::to_string(walking) + ": the ordered ends are " +
+                                describe(a) + " and " + describe(b) + ", the model's " +
+                                describe(model_a) + " and " + describe(model_b));
         }
         walking += beat.end;
         beats.observe(beat, sim.cycle());
@@ -196,9 +209,23 @@ TEST_P(EdgeWalker, MatchesModel) {
       sim.rising_edge();
     }
     beats.finish(sim.cycle());
-    if (width > 8 && height > 8) EXPECT_GT(crossings, 300u) << "the edges should cross the grid";
+    if (width > 8 && height > 8)
+      EXPECT_GT(crossings, edges_per_frame) << "the edges should cross the grid";
   }
 }
+
+class EdgeWalker : public ::testing::TestWithParam<dmvr::sim::TrafficProfile> {};
+
+TEST_P(EdgeWalker, MatchesModel) {
+  walk_edges<Vdmvr_displace_edge_walker>("rtl", GetParam(), 300);
+}
+
+#ifdef DMVR_NETLIST
+// The Yosys xc7 netlist, fewer edges (it simulates more slowly).
+TEST_P(EdgeWalker, NetlistMatchesModel) {
+  walk_edges<Vdmvr_displace_edge_walker_netlist>("netlist_xc7", GetParam(), 60);
+}
+#endif
 
 INSTANTIATE_TEST_SUITE_P(Traffic, EdgeWalker, ::testing::ValuesIn(dmvr::unit::kTrafficProfiles),
                          [](const auto& info) { return std::string(info.param.name); });
