@@ -53,7 +53,7 @@ dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_point PREFIX Vdmvr_displace_po
   PARAMS TagBits=16 SOURCES ${point_rtl})
 dmvr_verilate(dmvr_rtl_displace TOP dmvr_displace_point PREFIX Vdmvr_displace_point_small TRACE
   PARAMS TagBits=16 CtxDepth=2 PendDepth=2 SOURCES ${point_rtl})
-dmvr_add_unit_test(dmvr_displace_point LIBRARIES dmvr_rtl_displace
+dmvr_add_unit_test(dmvr_displace_point LIBRARIES dmvr_rtl_displace dmvr_displace_sim
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_point.cpp TIMEOUT 600)
 target_include_directories(test_dmvr_displace_point PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 

@@ -22,6 +22,7 @@
 
 #include "Vdmvr_displace_point.h"
 #include "Vdmvr_displace_point_small.h"
+#include "dmvr/displace/scan_driver.h"
 #include "dmvr/fixed/displace_formats.h"
 #include "dmvr/fixed/scan_point.h"
 #include "dmvr/harness/failure.h"
@@ -56,7 +57,6 @@ constexpr unsigned kTagBits = 16;
 constexpr unsigned SB = kDisplaceFormats.screen_bits;
 constexpr unsigned HB = kDisplaceFormats.homog_bits;
 constexpr unsigned MB = kDisplaceFormats.map_side_bits;
-constexpr unsigned XB = kDisplaceFormats.texel_bits;
 constexpr unsigned ON = 2 * SB + 1;
 constexpr unsigned kJobBits = 5 * SB + ON + 3;
 constexpr unsigned kInWidth = kJobBits + 2 * kSampleBits + kTagBits;
@@ -308,15 +308,8 @@ TEST_P(DisplacePoint, MatchesModel) {
       // A response, once offered, stays until taken.
       rsp_valid = rsp_valid || (!memory.empty() && memory.front().ready_at <= dut.cycle() &&
                                 !rng.percent(traffic.rsp_gap));
-      std::uint64_t rsp = 0;
-      if (rsp_valid) {
-        const std::uint64_t t = memory.front().taps;
-        const auto texel = [&](unsigned i, unsigned j) {
-          const auto ti = (t >> (i * MB)) & ((1u << MB) - 1), tj = (t >> (j * MB)) & ((1u << MB) - 1);
-          return std::uint64_t{map.texels.at(tj * static_cast<unsigned>(map.port.width) + ti)};
-        };
-        rsp = texel(0, 2) | texel(1, 2) << XB | texel(0, 3) << 2 * XB | texel(1, 3) << 3 * XB;
-      }
+      const std::uint64_t rsp =
+          rsp_valid ? dmvr::displace::texture_response(map.port, memory.front().taps) : 0;
       dut.drive(in_valid, in_valid ? encode(beats[next]) : Bits(kInWidth), out_ready, req_ready,
                 rsp_valid, rsp);
       bool moved = false;

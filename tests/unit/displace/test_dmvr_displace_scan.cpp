@@ -221,7 +221,9 @@ TEST(DisplaceScanLimits, RowLongerThanTheChainsOverflows) {
   for (FixedScanVertex* v : {&a, &b, &c}) v->q = dmvr::unit::kUnitOne;
   in.triangles = {{a, c, b}};
   EXPECT_TRUE(dmvr::displace::drive_scan_unit(sim, in).overflow);
-  in.triangles = {{a, c, {.sx = 8 * 256, .sy = 4 * 256, .q = dmvr::unit::kUnitOne}}};
+  FixedScanVertex near = b;
+  near.sx = 8 * 256;
+  in.triangles = {{a, c, near}};
   EXPECT_FALSE(dmvr::displace::drive_scan_unit(sim, in).overflow) << "a small one, after reset";
 }
 

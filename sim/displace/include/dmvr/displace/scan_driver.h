@@ -73,6 +73,18 @@ inline int64_t sign_extend(std::uint64_t v, unsigned n) {
 
 }  // namespace detail
 
+// The texture port's response to a request (docs/interfaces.md §12.6): the texels (i0, j0),
+// (i1, j0), (i0, j1), (i1, j1) of the map for the taps i0, i1, j0, j1, 16 bits each.
+inline std::uint64_t texture_response(const FixedMapPort& map, std::uint64_t taps) {
+  const unsigned mb = kDisplaceFormats.map_side_bits, xb = kDisplaceFormats.texel_bits;
+  const std::uint64_t field = (std::uint64_t{1} << mb) - 1;
+  const auto texel = [&](unsigned i, unsigned j) {
+    const std::uint64_t ti = (taps >> (i * mb)) & field, tj = (taps >> (j * mb)) & field;
+    return std::uint64_t{map.texels[tj * static_cast<std::uint64_t>(map.width) + ti]};
+  };
+  return texel(0, 2) | texel(1, 2) << xb | texel(0, 3) << 2 * xb | texel(1, 3) << 3 * xb;
+}
+
 // The stream layouts of dmvr_displace_scan (docs/interfaces.md §12.6).
 inline constexpr unsigned kScanRoleBits = 3, kScanCrossingBits = 15;
 
@@ -81,7 +93,6 @@ ScanDriveResult drive_scan_unit(dmvr::sim::Clocked<V>& sim, const FixedScanInput
                                 const ScanDriveOptions& o = {}) {
   const DisplaceFormats& f = kDisplaceFormats;
   const unsigned sb = f.screen_bits, ub = f.unit_bits, hb = f.homog_bits;
-  const unsigned mb = f.map_side_bits, xb = f.texel_bits;
   const FixedScanSettings& s = in.settings;
   dmvr::sim::Rng rng(o.seed);
   sim->perspective_i = s.perspective;
@@ -121,22 +132,13 @@ ScanDriveResult drive_scan_unit(dmvr::sim::Clocked<V>& sim, const FixedScanInput
   std::size_t next = 0;
   bool tri_valid = false, rsp_valid = false;
   const std::uint64_t start = sim.cycle();
-  const std::uint64_t field = (std::uint64_t{1} << mb) - 1;
   while (true) {
     if (!tri_valid && next < in.triangles.size()) {
       tri_valid = !rng.percent(o.idle_percent);
       if (tri_valid) offer(in.triangles[next]);
     }
     rsp_valid = rsp_valid || (!memory.empty() && memory.front().ready_at <= sim.cycle());
-    std::uint64_t rsp = 0;
-    if (rsp_valid) {
-      const std::uint64_t t = memory.front().taps;
-      const auto texel = [&](unsigned i, unsigned j) {
-        const std::uint64_t ti = (t >> (i * mb)) & field, tj = (t >> (j * mb)) & field;
-        return std::uint64_t{s.map.texels[tj * static_cast<std::uint64_t>(s.map.width) + ti]};
-      };
-      rsp = texel(0, 2) | texel(1, 2) << xb | texel(0, 3) << 2 * xb | texel(1, 3) << 3 * xb;
-    }
+    const std::uint64_t rsp = rsp_valid ? texture_response(s.map, memory.front().taps) : 0;
     const bool req_ready = !rng.percent(o.request_stall_percent);
     const bool pts_ready = !rng.percent(o.stall_percent);
     const bool tris_ready = !rng.percent(o.stall_percent);
