@@ -152,9 +152,11 @@ class FixedDatapath {
   void span(const Sample& left, Sample right, int64_t y, std::vector<Sample>& out) const {
     fixed_unwrap(left, right, s_.perspective, s_.map.wrap_u);
     const int64_t last = displace_last_centre_below(right.sx, s_.width);
-    for (int64_t i = std::min<int64_t>(displace_first_centre_above(left.sx), s_.width); i <= last; ++i) {
+    const int64_t first = std::min<int64_t>(displace_first_centre_above(left.sx), s_.width);
+    for (int64_t i = first; i <= last; ++i) {
       const FixedPointJob job{
-          .t_num = displace_centre(i) - left.sx, .t_den = right.sx - left.sx, .x = displace_centre(i), .y = y};
+          .t_num = displace_centre(i) - left.sx, .t_den = right.sx - left.sx,
+          .x = displace_centre(i), .y = y};
       out.push_back(fixed_scan_sample(left, right, job, s_.perspective));
     }
   }

@@ -121,7 +121,8 @@ std::pair<FixedSample, FixedSample> random_edge(Rng& rng, int width, int height)
     s->sx = std::clamp(s->sx, -screen, screen - 1);
     s->sy = std::clamp(s->sy, -screen, screen - 1);
   }
-  if (rng.percent(30)) b.u = a.u + pick(rng, kUnitOne / 2 - 2, kUnitOne / 2 + 2) * (rng.percent(50) ? 1 : -1);
+  if (rng.percent(30))  // half a period apart, give or take two units
+    b.u = a.u + pick(rng, kUnitOne / 2 - 2, kUnitOne / 2 + 2) * (rng.percent(50) ? 1 : -1);
   return {a, b};
 }
 
@@ -184,7 +185,9 @@ void walk_edges(const char* point_name, const dmvr::sim::TrafficProfile& traffic
           beats.expect({false, c.job, c.row >= 0 ? c.row : c.column, c.row < 0});
           ++crossings;
         }
-        beats.expect({.end = true});
+        Beat end_of_edge;
+        end_of_edge.end = true;
+        beats.expect(end_of_edge);
         ++next;
         load_valid = false;
         moved = true;
@@ -192,8 +195,10 @@ void walk_edges(const char* point_name, const dmvr::sim::TrafficProfile& traffic
       if (sim->out_valid_o && out_ready) {
         const Beat beat = decode(dmvr::unit::from_port(sim->out_data_o, kOutWidth));
         if (!beat.end) {
-          const FixedSample a = dmvr::unit::get_sample(dmvr::unit::from_port(sim->a_o, kSampleBits), 0);
-          const FixedSample b = dmvr::unit::get_sample(dmvr::unit::from_port(sim->b_o, kSampleBits), 0);
+          const auto end = [](const auto& port) {
+            return dmvr::unit::get_sample(dmvr::unit::from_port(port, kSampleBits), 0);
+          };
+          const FixedSample a = end(sim->a_o), b = end(sim->b_o);
           const auto& [model_a, model_b] = ordered.at(walking);
           if (!dmvr::unit::same_sample(a, model_a) || !dmvr::unit::same_sample(b, model_b))
             dmvr::sim::fail(label, sim.cycle(),
@@ -209,8 +214,9 @@ void walk_edges(const char* point_name, const dmvr::sim::TrafficProfile& traffic
       sim.rising_edge();
     }
     beats.finish(sim.cycle());
-    if (width > 8 && height > 8)
+    if (width > 8 && height > 8) {
       EXPECT_GT(crossings, edges_per_frame) << "the edges should cross the grid";
+    }
   }
 }
 

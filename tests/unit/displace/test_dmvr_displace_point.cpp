@@ -191,7 +191,7 @@ struct Map {
 
 Map random_map(Rng& rng) {
   Map m;
-  const auto side = [&] { return rng.percent(20) ? 1 + static_cast<int>(rng.below(2)) : 1 + static_cast<int>(rng.below(40)); };
+  const auto side = [&] { return 1 + static_cast<int>(rng.below(rng.percent(20) ? 2 : 40)); };
   m.port.width = side();
   m.port.height = side();
   m.port.wrap_u = rng.percent(50);
