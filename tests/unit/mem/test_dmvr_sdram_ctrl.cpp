@@ -99,6 +99,26 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
   dmvr::sim::Watchdog watchdog(name, 20000);
   Outcome out;
   std::uint64_t moved_at = 0;
+  // Counts the command on the pins (issued the cycle before: they are registered); true for a
+  // column command.
+  const auto count_command = [&](const SdramPins& pins) {
+    const unsigned code = (pins.ras_n << 2) | (pins.cas_n << 1) | pins.we_n;
+    const bool column = !pins.cs_n && (code == 5 || code == 4);  // READ, WRITE
+    if (!pins.cs_n && code == 0) mode_set_at = sim.cycle() - 1;
+    if (!pins.cs_n && sdram.initialised()) {
+      if (code == 3) {  // ACTIVE
+        activated = true;
+        ++ref_misses;
+      } else if (column) {
+        ref_hits += !activated;
+        activated = false;
+      } else if (code == 1) {
+        ++ref_refreshes;
+        refresh_issued_at.push_back(sim.cycle() - 1);
+      }
+    }
+    return column;
+  };
 
   // After the last response, a few cycles more so that the last writes reach the SDRAM.
   unsigned drain = 0;
@@ -126,21 +146,7 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
     sim.eval();
 
     const SdramPins pins = dmvr::sim::sdram_pins(d, 0, data_bits);
-    const unsigned code = (pins.ras_n << 2) | (pins.cas_n << 1) | pins.we_n;
-    const bool column = !pins.cs_n && (code == 5 || code == 4);  // READ, WRITE
-    if (!pins.cs_n && code == 0) mode_set_at = sim.cycle() - 1;
-    if (!pins.cs_n && sdram.initialised()) {
-      if (code == 3) {  // ACTIVE
-        activated = true;
-        ++ref_misses;
-      } else if (column) {
-        ref_hits += !activated;
-        activated = false;
-      } else if (code == 1) {
-        ++ref_refreshes;
-        refresh_issued_at.push_back(sim.cycle() - 1);
-      }
-    }
+    const bool column = count_command(pins);
     ref_stalls += was_waiting && !column;
     columns += column;
     was_waiting = d.ready_o && accepted > columns;
@@ -180,6 +186,11 @@ Outcome run(const std::string& name, unsigned data_bits, const Scenario& sc,
   out.refreshes = d.refreshes_o;
   out.stall_cycles = d.stall_cycles_o;
   out.refresh_cycles = d.refresh_cycles_o;
+  // The counters include the last cycle's command, which only now shows on the pins.
+  sim.eval();
+  const SdramPins last_pins = dmvr::sim::sdram_pins(d, 0, data_bits);
+  count_command(last_pins);
+  sdram.clock(last_pins);
   // The counters hold cycles 0 .. last; refresh k falls due at mode_set_at + k·t_refi.
   const std::uint64_t last = sim.cycle() - 1, rfc_gap = std::max(t.t_rfc, 1u) - 1;
   std::uint64_t ref_refresh_cycles = 0;
