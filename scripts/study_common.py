@@ -60,6 +60,16 @@ def scene_for(volume, azimuth, size, directory, volumes=VOLUMES, hardware=None):
     return path
 
 
+def surface_files_beside(scene, scene_path):
+    """A displacement scene's map and patch files as absolute paths where they are beside
+    `scene_path` (so that a copy elsewhere finds them); else left for $DMVR_DATA."""
+    for block, key in ((scene["surface"].get("map", {}), "file"), (scene["surface"], "patches")):
+        if key in block:
+            beside = os.path.normpath(os.path.join(os.path.dirname(scene_path), block[key]))
+            if os.path.exists(beside):
+                block[key] = beside
+
+
 def render(study, dmvr, scene, options, directory, model="rtl"):
     """`dmvr render SCENE --model MODEL OPTIONS`: its --stats and the image's MD5."""
     image = os.path.join(directory, "out.png")

@@ -163,6 +163,7 @@ static_assert(dmvr::rpu::RtlOptions{}.rays.gang == dmvr::rpu::RtlOptions{}.rays.
 // The options of the rtl model, shared by render and compare.
 struct RtlArgs {
   std::string memory = "ideal", organisation = "cubic8", bank_map = "linear";
+  std::string pipeline = "unit";
   unsigned memory_latency = 8, memory_jitter = 0, cas_latency = 2;
   unsigned ray_slots = dmvr::rpu::RtlOptions{}.rays.slots;
   unsigned ray_gang = 0;  // if given; else half of ray_slots, as RtlOptions's defaults
@@ -182,6 +183,7 @@ struct RtlArgs {
   CLI::Option* address_fifo_option = nullptr;
   CLI::Option* back_door_option = nullptr;
   CLI::Option* word_cache_option = nullptr;
+  CLI::Option* pipeline_option = nullptr;
 };
 
 void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
@@ -241,6 +243,12 @@ void add_rtl_options(CLI::App* cmd, RtlArgs& args) {
                       "rtl: the ideal memory adds 0..N random cycles to each request's latency "
                       "(default 0)")
           ->check(CLI::Range(0u, 100000u));
+  args.pipeline_option =
+      cmd->add_option("--pipeline", args.pipeline,
+                      "rtl, displacement scenes: what the cycles cover, the scan unit alone "
+                      "(unit, default), or with the second pass after it on the same unit "
+                      "(single) or at once on a raster unit (dual)")
+          ->check(CLI::IsMember({"unit", "single", "dual"}));
   cmd->add_flag("--memory-reorder", args.memory_reorder,
                 "rtl: the ideal memory answers in random order (of the requests that are due)");
   cmd->add_option("--seed", args.seed, "rtl: seed of the memory order and initial values");
@@ -273,6 +281,8 @@ dmvr::rpu::RtlOptions rtl_options(const RtlArgs& args, const std::string& config
                      args.latency_option->count() > 0 || args.jitter_option->count() > 0 ||
                      args.ray_slots_option->count() > 0 || args.ray_gang_option->count() > 0 ||
                      args.ray_burst_option->count() > 0;
+  if (args.pipeline_option->count() > 0)
+    throw dmvr::Error("--pipeline is for displacement scenes");
   const bool sdram_given = args.cas_option->count() > 0 || args.bank_map_option->count() > 0 ||
                            args.organisation_option->count() > 0 ||
                            args.address_fifo_option->count() > 0 ||
@@ -372,14 +382,19 @@ dmvr::FixedScanUnit surface_rtl_unit(const RtlArgs& args, const dmvr::Scene& sce
     throw dmvr::Error(scene.path.string() + ": --ray-*, --memory sdram and its options, "
                       "--memory-reorder and --trace-pixel are for volume scenes");
   const bool given = !args.trace.empty() || !args.trace_window.empty() ||
-                     args.latency_option->count() > 0 || args.jitter_option->count() > 0;
+                     args.latency_option->count() > 0 || args.jitter_option->count() > 0 ||
+                     args.pipeline_option->count() > 0;
   if (given && !rtl_runs)
-    throw dmvr::Error("--memory-latency, --memory-jitter and --trace* need the rtl model");
+    throw dmvr::Error(
+        "--memory-latency, --memory-jitter, --pipeline and --trace* need the rtl model");
   if (!args.trace_window.empty() && args.trace.empty())
     throw dmvr::Error("--trace-window needs --trace FILE.fst");
   dmvr::displace::RtlScanOptions o;
   if (args.latency_option->count() > 0) o.texture_latency = args.memory_latency;
   o.texture_jitter = args.memory_jitter;
+  o.pipeline = args.pipeline == "single" ? dmvr::displace::ScanPipeline::single
+               : args.pipeline == "dual" ? dmvr::displace::ScanPipeline::dual
+                                         : dmvr::displace::ScanPipeline::unit;
   o.seed = args.seed;
   o.trace_file = args.trace;
   if (!args.trace_window.empty())
@@ -409,7 +424,7 @@ std::string technique_name(dmvr::DisplaceTechnique t) {
 }
 
 json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene,
-                        const std::string& model) {
+                        const std::string& model, const std::string& pipeline) {
   const dmvr::ScanStats& s = r.scan;
   json j = {{"model", model},
             {"scene", scene.path.string()},
@@ -428,8 +443,16 @@ json surface_stats_json(const dmvr::SurfaceResult& r, const dmvr::Scene& scene,
     j["rows"] = s.rows;
     if (model != "float") j["saturated_values"] = s.saturated_values;
     if (model == "rtl") {
-      // The unit's clock: cycles for the frame, per scanned triangle and per point it sent.
+      // The frame's clock (the unit's, or the pipeline's: docs/interfaces.md §12.7), per
+      // scanned triangle and per point the unit sent.
+      j["pipeline"] = pipeline;
       j["cycles"] = s.cycles;
+      if (pipeline != "unit") {
+        j["first_pass_cycles"] = s.first_pass_cycles;
+        j["fragments"] = s.fragments;
+        j["second_pass_dropped"] = s.second_pass_dropped;
+        j["second_pass_saturated_values"] = s.second_pass_saturated;
+      }
       j["unit_points"] = s.unit_points;
       j["cycles_per_triangle"] =
           s.scanned_triangles ? static_cast<double>(s.cycles) / s.scanned_triangles : 0.0;
@@ -465,7 +488,8 @@ int run_render(const RenderArgs& args) {
     warn_of_saturation(r, scene);
     dmvr::write_png(r.image, args.output);
     if (!args.mesh.empty()) dmvr::write_ply(r.mesh, args.mesh);
-    if (!args.stats.empty()) write_json(surface_stats_json(r, scene, args.model), args.stats);
+    if (!args.stats.empty())
+      write_json(surface_stats_json(r, scene, args.model, args.rtl.pipeline), args.stats);
     return 0;
   }
   const dmvr::rpu::RtlOptions rtl = rtl_options(args.rtl, args.config, args.model == "rtl");
@@ -518,7 +542,7 @@ int run_compare(const CompareArgs& args) {
     for (std::size_t i = 0; i < models.size(); ++i) {
       dmvr::SurfaceResult r = dmvr::render_surface(scene, inputs, scan_models[i], rtl_unit);
       warn_of_saturation(r, scene);
-      stats[models[i]] = surface_stats_json(r, scene, models[i]);
+      stats[models[i]] = surface_stats_json(r, scene, models[i], args.rtl.pipeline);
       images.emplace_back(models[i], std::move(r.image));
     }
   } else {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -269,17 +270,43 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
   EXPECT_EQ(rtl_stats["rows"], fixed_stats["rows"]);
   EXPECT_EQ(rtl_stats["scanned_triangles"], fixed_stats["scanned_triangles"]);
   EXPECT_GT(rtl_stats["cycles"].get<double>(), rtl_stats["unit_points"].get<double>());
+  EXPECT_EQ(rtl_stats["pipeline"], "unit");
+  // With the second pass timed, the same mesh and image; the dual pipeline's cycles lie
+  // between the unit's and the single pipeline's, and both have the same fragments.
+  std::map<std::string, nlohmann::json> pipeline_stats;
+  for (const std::string pipeline : {"single", "dual"}) {
+    SCOPED_TRACE(pipeline);
+    const CommandResult p = run("render " + scene + " --model rtl --memory-latency 5 --pipeline " +
+                                pipeline + " -o " + path("p.png") + " --mesh " + path("p.ply") +
+                                " --stats " + path("p.json"));
+    ASSERT_EQ(p.status, 0) << p.output;
+    EXPECT_EQ(bytes(path("p.ply")), bytes(path("f.ply")));
+    EXPECT_EQ(bytes(path("p.png")), bytes(path("f.png")));
+    pipeline_stats[pipeline] = nlohmann::json::parse(std::ifstream(path("p.json")));
+    EXPECT_EQ(pipeline_stats[pipeline]["pipeline"], pipeline);
+    EXPECT_GT(pipeline_stats[pipeline]["fragments"].get<long>(), 100);
+  }
+  const auto& single = pipeline_stats["single"];
+  const auto& dual = pipeline_stats["dual"];
+  EXPECT_EQ(single["first_pass_cycles"], rtl_stats["cycles"]);
+  EXPECT_GT(single["cycles"].get<long>(), single["first_pass_cycles"].get<long>());
+  EXPECT_LT(dual["cycles"].get<long>(), single["cycles"].get<long>());
+  EXPECT_GT(dual["cycles"].get<long>(), rtl_stats["cycles"].get<long>());
+  EXPECT_EQ(dual["fragments"], single["fragments"]);
 
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
            {"--model exact", {"float, fixed and rtl models", "'exact'"}},
            {"--model fixed --config narrow", {"--config narrow", "one set"}},
            {"--memory-latency 4", {"need the rtl model"}},
            {"--model rtl --memory sdram", {"are for volume scenes"}},
-           {"--model rtl --ray-slots 2", {"are for volume scenes"}}}) {
+           {"--model rtl --ray-slots 2", {"are for volume scenes"}},
+           {"--model fixed --pipeline dual", {"--pipeline", "need the rtl model"}},
+           {"--model rtl --pipeline double", {"--pipeline: double not in"}}}) {
     SCOPED_TRACE(args);
     const CommandResult bad = run("render " + scene + " -o " + path("x.png") + " --mesh " +
                                   path("x.ply") + " " + args);
-    EXPECT_EQ(bad.status, 1) << bad.output;
+    EXPECT_EQ(bad.status, args.find("double") != std::string::npos ? 105 : 1)  // 105: CLI11's
+        << bad.output;
     for (const std::string& w : words)
       EXPECT_NE(bad.output.find(w), std::string::npos) << bad.output;
     EXPECT_FALSE(fs::exists(path("x.png")));
@@ -290,6 +317,13 @@ TEST_F(Cli, DisplacementSceneWritesImageMeshAndStatistics) {
           path("x.ply"));
   EXPECT_EQ(volume_mesh.status, 1);
   EXPECT_NE(volume_mesh.output.find("--mesh is for displacement scenes"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("x.png")));
+  const CommandResult volume_pipeline = run("render " + write_scene("v.json", kSmallScene) +
+                                            " --model rtl --pipeline dual -o " + path("x.png"));
+  EXPECT_EQ(volume_pipeline.status, 1);
+  EXPECT_NE(volume_pipeline.output.find("--pipeline is for displacement scenes"),
+            std::string::npos)
+      << volume_pipeline.output;
   EXPECT_FALSE(fs::exists(path("x.png")));
   // compare: one model against a reference, or float against fixed by default; sweep refuses.
   EXPECT_EQ(run("compare " + scene + " --models fixed").status, 1);

@@ -28,6 +28,13 @@ struct ScanStats {
   std::uint64_t saturated_values = 0;      // fixed model: vertex values clamped to their format
   std::uint64_t unit_points = 0;           // rtl: points the unit sent, before joining
   std::uint64_t cycles = 0;                // rtl: the unit's clock cycles for the frame
+  // rtl with a second pass (docs/interfaces.md §12.7): the first pass's cycles (dual: until
+  // its unit was done), of the second pass's input the triangles left out (a point at w <= 0)
+  // and the values saturated, and its fragments.
+  std::uint64_t first_pass_cycles = 0;
+  std::uint64_t second_pass_dropped = 0;
+  std::uint64_t second_pass_saturated = 0;
+  std::uint64_t fragments = 0;
 };
 
 // Points are the datapath's, shared points are shared indices: the host joins bit-identical

@@ -63,10 +63,7 @@ DisplacedMesh scan_displace(
 // quantised to the unit's formats (dmvr/fixed/displace_formats.h), the unit in integers. Its
 // points are the integer H, and `to_double` gives them as a DisplacedMesh, exactly.
 // fixed_scan_input is its first half, the unit's input (the settings point into `map`).
-struct FixedScanInput {
-  std::vector<std::array<FixedScanVertex, 3>> triangles;
-  FixedScanSettings settings;
-};
+
 // The fixed unit itself, given the input: the model's (scan_displace_unit) by default, or the
 // RTL's (dmvr render --model rtl); its counts go into the stats.
 using FixedScanUnit = std::function<FixedScanStream(const FixedScanInput&, ScanStats&)>;

@@ -180,4 +180,48 @@ void scan_displace_unit(const std::vector<std::array<FixedScanVertex, 3>>& trian
     control.scan({datapath.setup(t[0]), datapath.setup(t[1]), datapath.setup(t[2])});
 }
 
+FixedScanSettings fixed_second_pass_settings(int width, int height) {
+  static constexpr std::uint16_t kZeroTexel = 0;
+  return {.width = width, .height = height, .perspective = false,
+          .map = {&kZeroTexel, 1, 1, false}};
+}
+
+bool fixed_second_pass_triangle(const FixedScanStream& first,
+                                const std::array<std::uint32_t, 3>& triangle,
+                                std::array<FixedScanVertex, 3>& out, ScanStats& stats) {
+  const DisplaceFormats& f = kDisplaceFormats;
+  const auto projected = [&](int64_t h, int64_t w, int shift, int bits) {
+    const int64_t x = displace_round_quotient(h * (int64_t{1} << shift), w);
+    const int64_t s = sat_s(x, static_cast<unsigned>(bits));
+    stats.second_pass_saturated += s != x;
+    return s;
+  };
+  for (const std::uint32_t p : triangle) {
+    if (first.points.at(p).point[3] <= 0) {
+      ++stats.second_pass_dropped;
+      return false;
+    }
+  }
+  const int screen_shift = f.screen_frac + f.unit_frac - f.homog_xy_frac;
+  for (int k = 0; k < 3; ++k) {
+    const std::array<int64_t, 4>& h = first.points[triangle[k]].point;
+    out[k] = {};
+    out[k].sx = projected(h[0], h[3], screen_shift, f.screen_bits);
+    out[k].sy = projected(h[1], h[3], screen_shift, f.screen_bits);
+    out[k].z = projected(h[2], h[3], f.unit_frac, f.unit_bits);
+    out[k].q = int64_t{1} << f.unit_frac;
+  }
+  return true;
+}
+
+FixedScanInput fixed_second_pass(const FixedScanStream& first, int width, int height,
+                                 ScanStats& stats) {
+  FixedScanInput in;
+  in.settings = fixed_second_pass_settings(width, height);
+  std::array<FixedScanVertex, 3> v;
+  for (const auto& t : first.triangles)
+    if (fixed_second_pass_triangle(first, t, v, stats)) in.triangles.push_back(v);
+  return in;
+}
+
 }  // namespace dmvr

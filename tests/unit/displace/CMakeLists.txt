@@ -85,3 +85,7 @@ target_include_directories(test_dmvr_displace_scan PRIVATE ${CMAKE_SOURCE_DIR}/t
 # adds as much again to CI (docs/displacement.md has both).
 dmvr_add_synth(dmvr_displace_scan TOP dmvr_displace_scan FAMILIES xc7
   SOURCES ${DMVR_DISPLACE_SCAN_HDL})
+# The dual pipeline's raster unit: the scan unit with its texture path and perspective tied off
+# (scripts/displace-rtl-study adds it to the scan unit's logic).
+dmvr_add_synth(dmvr_displace_raster TOP dmvr_displace_raster FAMILIES xc7
+  SOURCES ${DMVR_DISPLACE_SCAN_HDL} hdl/displace/dmvr_displace_raster.sv)

@@ -7,8 +7,9 @@
 // (perspective and parallel, both texture interpolations, image sizes 5 to 90); the teapot,
 // whose poles have joined vertices; random triangles with coincident vertices, vertices at the
 // same place, on row and pixel centres, flat and sliver triangles and a vertex at the guard
-// band. Also: a row longer than the emitter's chains raises overflow_o. Each run prints its
-// cycles per triangle and per point.
+// band. Also: the single and dual pipelines' second pass (and dmvr_displace_raster) against
+// the model's, and a row longer than the emitter's chains raises overflow_o. Each run prints
+// its cycles per triangle and per point.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "Vdmvr_displace_raster.h"
 #include "Vdmvr_displace_scan.h"
 #include "Vdmvr_displace_scan_small.h"
 #include "dmvr/displace/scan_driver.h"
@@ -54,6 +56,36 @@ struct Totals {
   std::uint64_t triangles = 0, points = 0, cycles = 0;
 };
 
+// The unit's stream is the model's, point for point and triangle for triangle.
+void expect_same_stream(const std::string& label, const dmvr::FixedScanStream& got,
+                        const dmvr::FixedScanStream& model) {
+  EXPECT_EQ(got.points.size(), model.points.size()) << label;
+  EXPECT_EQ(got.triangles.size(), model.triangles.size()) << label;
+  for (std::size_t k = 0; k < std::min(got.points.size(), model.points.size()); ++k) {
+    const auto& a = got.points[k];
+    const auto& b = model.points[k];
+    if (a.point != b.point || a.role != b.role || a.crossing != b.crossing) {
+      ADD_FAILURE() << label << ": point " << k << " is role " << static_cast<int>(a.role)
+                    << " crossing " << a.crossing << " H (" << a.point[0] << ", " << a.point[1]
+                    << ", " << a.point[2] << ", " << a.point[3] << "), the model's role "
+                    << static_cast<int>(b.role) << " crossing " << b.crossing << " H ("
+                    << b.point[0] << ", " << b.point[1] << ", " << b.point[2] << ", "
+                    << b.point[3] << ")";
+      break;
+    }
+  }
+  for (std::size_t k = 0; k < std::min(got.triangles.size(), model.triangles.size());
+       ++k) {
+    if (got.triangles[k] != model.triangles[k]) {
+      const auto& a = got.triangles[k];
+      const auto& b = model.triangles[k];
+      ADD_FAILURE() << label << ": triangle " << k << " is (" << a[0] << ", " << a[1] << ", "
+                    << a[2] << "), the model's (" << b[0] << ", " << b[1] << ", " << b[2] << ")";
+      break;
+    }
+  }
+}
+
 // Runs the input through the unit and expects the model's stream and counts.
 ScanDriveResult expect_model(dmvr::sim::Clocked<Vdmvr_displace_scan>& sim,
                              const std::string& label, const FixedScanInput& in,
@@ -68,31 +100,7 @@ ScanDriveResult expect_model(dmvr::sim::Clocked<Vdmvr_displace_scan>& sim,
   EXPECT_EQ(r.scanned, stats.scanned_triangles) << label;
   EXPECT_EQ(r.degenerate, stats.degenerate_triangles) << label;
   EXPECT_EQ(r.rows, stats.rows) << label;
-  EXPECT_EQ(r.stream.points.size(), model.points.size()) << label;
-  EXPECT_EQ(r.stream.triangles.size(), model.triangles.size()) << label;
-  for (std::size_t k = 0; k < std::min(r.stream.points.size(), model.points.size()); ++k) {
-    const auto& a = r.stream.points[k];
-    const auto& b = model.points[k];
-    if (a.point != b.point || a.role != b.role || a.crossing != b.crossing) {
-      ADD_FAILURE() << label << ": point " << k << " is role " << static_cast<int>(a.role)
-                    << " crossing " << a.crossing << " H (" << a.point[0] << ", " << a.point[1]
-                    << ", " << a.point[2] << ", " << a.point[3] << "), the model's role "
-                    << static_cast<int>(b.role) << " crossing " << b.crossing << " H ("
-                    << b.point[0] << ", " << b.point[1] << ", " << b.point[2] << ", "
-                    << b.point[3] << ")";
-      break;
-    }
-  }
-  for (std::size_t k = 0; k < std::min(r.stream.triangles.size(), model.triangles.size());
-       ++k) {
-    if (r.stream.triangles[k] != model.triangles[k]) {
-      const auto& a = r.stream.triangles[k];
-      const auto& b = model.triangles[k];
-      ADD_FAILURE() << label << ": triangle " << k << " is (" << a[0] << ", " << a[1] << ", "
-                    << a[2] << "), the model's (" << b[0] << ", " << b[1] << ", " << b[2] << ")";
-      break;
-    }
-  }
+  expect_same_stream(label, r.stream, model);
   totals.triangles += in.triangles.size();
   totals.points += r.stream.points.size();
   totals.cycles += r.cycles;
@@ -203,6 +211,73 @@ TEST_P(DisplaceScan, RandomTriangles) {
   }
   expect_model(sim_, "random", in, GetParam().options, rng_, totals_);
   report(std::string("random, ") + GetParam().name, totals_);
+}
+
+// The variants of docs/interfaces.md §12.7 on displaced sphere views: the single pipeline's two
+// passes send the model's two streams (the second over dmvr::fixed_second_pass of the first);
+// the dual pipeline's displacement unit sends the first, its raster unit the second's span
+// points as fragments; the dual pipeline takes fewer cycles than the single, and its first
+// pass no fewer than the unit alone.
+TEST_P(DisplaceScan, SingleAndDualPipelines) {
+  const dmvr::TriangleMesh sphere = dmvr::make_icosphere(2);
+  dmvr::DisplacementMap map = dmvr::synthetic_displacement_map("waves", 32);
+  map.wrap_u = true;
+  dmvr::sim::Clocked<Vdmvr_displace_raster> raster(name_ + "_raster", rng_.next());
+  Totals single_totals, dual_totals;
+  for (unsigned view = 0; view < 4; ++view) {
+    dmvr::CameraSpec c;
+    c.projection = view == 1 ? dmvr::Projection::parallel : dmvr::Projection::perspective;
+    c.azimuth_deg = -180.0 + 360.0 * rng_.below(1000) / 1000.0;
+    c.elevation_deg = -60.0 + 120.0 * rng_.below(1000) / 1000.0;
+    c.distance = view == 3 ? 1.2 : 2.0 + rng_.below(1000) / 1000.0;  // view 3 partly off screen
+    c.width = 16 + static_cast<int>(rng_.below(33));
+    c.height = 16 + static_cast<int>(rng_.below(33));
+    const dmvr::ClipCamera cam =
+        dmvr::make_clip_camera(dmvr::make_view(c, glm::dvec3(0.0), 1.2));
+    const FixedScanInput in = dmvr::fixed_scan_input(sphere, map, 0.2, cam);
+    const std::string label = "view " + std::to_string(view);
+    dmvr::FixedScanStream first, second;
+    dmvr::ScanStats stats;
+    dmvr::scan_displace_unit(in.triangles, in.settings, first, stats);
+    const FixedScanInput pass =
+        dmvr::fixed_second_pass(first, in.settings.width, in.settings.height, stats);
+    dmvr::scan_displace_unit(pass.triangles, pass.settings, second, stats);
+    std::vector<dmvr::displace::Fragment> fragments;
+    const int xy = dmvr::kDisplaceFormats.homog_xy_frac;
+    for (const auto& p : second.points)
+      if (p.role == dmvr::ScanRole::span)
+        fragments.push_back({static_cast<unsigned>(p.point[0] >> xy),
+                             static_cast<unsigned>(p.point[1] >> xy), p.point[2]});
+    ASSERT_GT(fragments.size(), 10u) << label;
+    ASSERT_EQ(stats.second_pass_dropped, 0u) << label;
+
+    ScanDriveOptions options = GetParam().options;
+    options.seed = rng_.next();
+    const ScanDriveResult alone = dmvr::displace::drive_scan_unit(sim_, in, options);
+    const auto single = dmvr::displace::drive_single_pipeline(sim_, in, options);
+    expect_same_stream(label + ", single, first pass", single.first.stream, first);
+    expect_same_stream(label + ", single, second pass", single.second.stream, second);
+    const auto dual = dmvr::displace::drive_dual_pipeline(sim_, raster, in, options);
+    expect_same_stream(label + ", dual, first pass", dual.first.stream, first);
+    EXPECT_EQ(dual.second.scanned, pass.triangles.size()) << label;
+    EXPECT_TRUE(dual.fragments == fragments)
+        << label << ": the raster unit sent " << dual.fragments.size()
+        << " fragments, not the model's " << fragments.size() << " (or others)";
+    for (const auto* r : {&single.first, &single.second, &dual.first, &dual.second}) {
+      EXPECT_FALSE(r->error) << label;
+      EXPECT_FALSE(r->overflow) << label;
+    }
+    EXPECT_LT(dual.cycles, single.cycles) << label;
+    EXPECT_GE(dual.first.cycles, alone.cycles) << label;
+    single_totals.triangles += in.triangles.size();
+    single_totals.points += first.points.size();
+    single_totals.cycles += single.cycles;
+    dual_totals.triangles += in.triangles.size();
+    dual_totals.points += first.points.size();
+    dual_totals.cycles += dual.cycles;
+  }
+  report(std::string("single pipeline, ") + GetParam().name, single_totals);
+  report(std::string("dual pipeline, ") + GetParam().name, dual_totals);
 }
 
 INSTANTIATE_TEST_SUITE_P(Traffic, DisplaceScan, ::testing::ValuesIn(kTraffic),

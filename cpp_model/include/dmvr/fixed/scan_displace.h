@@ -45,11 +45,33 @@ std::vector<FixedEdgeCrossing> fixed_edge_walk(const FixedSample& a, const Fixed
 using FixedScanStream = ScanStream<std::array<int64_t, 4>>;
 using FixedDisplacedMesh = ScanMesh<std::array<int64_t, 4>>;
 
+// The unit's input: a frame's triangles and its settings.
+struct FixedScanInput {
+  std::vector<std::array<FixedScanVertex, 3>> triangles;
+  FixedScanSettings settings;
+};
+
 // Scans the triangles (counter-clockwise as the base's), appending what the unit sends the
 // host to `out`; join_scan_stream(out, fixed_point_bits, stats) makes the mesh.
 void scan_displace_unit(const std::vector<std::array<FixedScanVertex, 3>>& triangles,
                         const FixedScanSettings& settings, FixedScanStream& out,
                         ScanStats& stats);
+
+// The second pass through the scan unit (docs/interfaces.md §12.7: the dual pipeline's raster
+// pipeline, or the single pipeline's second run): each triangle of the first pass's stream as a
+// screen triangle of its points projected (sx = H.x / H.w, sy, z = H.z / H.w, rounded to
+// nearest and saturated, counted in second_pass_saturated), with q one unit, u = v = 0 and H of Q =
+// 0, interpolated on the screen over a map of one texel of 0. Nothing is displaced, so its span
+// points are the fragments: the pixel centres inside each triangle, with z. A triangle with a
+// point at H.w <= 0 is left out (counted in second_pass_dropped).
+FixedScanInput fixed_second_pass(const FixedScanStream& first, int width, int height,
+                                 ScanStats& stats);
+// Its parts, for a stream still arriving: the settings, and one triangle of the stream (false
+// when it is left out).
+FixedScanSettings fixed_second_pass_settings(int width, int height);
+bool fixed_second_pass_triangle(const FixedScanStream& first,
+                                const std::array<std::uint32_t, 3>& triangle,
+                                std::array<FixedScanVertex, 3>& out, ScanStats& stats);
 
 inline std::array<std::uint64_t, 4> fixed_point_bits(const std::array<int64_t, 4>& p) {
   return {static_cast<std::uint64_t>(p[0]), static_cast<std::uint64_t>(p[1]),

@@ -6,14 +6,16 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <deque>
 #include <string>
-#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "dmvr/fixed/displace_formats.h"
 #include "dmvr/fixed/scan_displace.h"
+#include "dmvr/harness/ports.h"
 #include "dmvr/harness/random.h"
 #include "dmvr/harness/simulation.h"
 #include "dmvr/harness/watchdog.h"
@@ -38,41 +40,6 @@ struct ScanDriveResult {
   bool error = false, overflow = false;                 // its sticky flags
 };
 
-namespace detail {
-
-// A field of `width` bits at `pos` of a Verilator port (an integer or a VlWide).
-template <class Port>
-void put_bits(Port& port, unsigned pos, unsigned width, std::uint64_t value) {
-  for (unsigned i = 0; i < width; ++i) {
-    const unsigned b = pos + i;
-    const bool bit = (value >> i) & 1u;
-    if constexpr (std::is_integral_v<Port>) {
-      port = bit ? port | (Port{1} << b) : port & ~(Port{1} << b);
-    } else {
-      const std::uint32_t m = std::uint32_t{1} << (b % 32);
-      port.at(b / 32) = bit ? port.at(b / 32) | m : port.at(b / 32) & ~m;
-    }
-  }
-}
-template <class Port>
-std::uint64_t get_bits(const Port& port, unsigned pos, unsigned width) {
-  std::uint64_t v = 0;
-  for (unsigned i = 0; i < width; ++i) {
-    const unsigned b = pos + i;
-    std::uint64_t bit;
-    if constexpr (std::is_integral_v<Port>) bit = (static_cast<std::uint64_t>(port) >> b) & 1u;
-    else bit = (port.at(b / 32) >> (b % 32)) & 1u;
-    v |= bit << i;
-  }
-  return v;
-}
-inline int64_t sign_extend(std::uint64_t v, unsigned n) {
-  const std::uint64_t half = std::uint64_t{1} << (n - 1);
-  return static_cast<int64_t>((v ^ half) - half);
-}
-
-}  // namespace detail
-
 // The texture port's response to a request (docs/interfaces.md §12.6): the texels (i0, j0),
 // (i1, j0), (i0, j1), (i1, j1) of the map for the taps i0, i1, j0, j1, 16 bits each.
 inline std::uint64_t texture_response(const FixedMapPort& map, std::uint64_t taps) {
@@ -88,112 +55,291 @@ inline std::uint64_t texture_response(const FixedMapPort& map, std::uint64_t tap
 // The stream layouts of dmvr_displace_scan (docs/interfaces.md §12.6).
 inline constexpr unsigned kScanRoleBits = 3, kScanCrossingBits = 15;
 
-template <class V>
-ScanDriveResult drive_scan_unit(dmvr::sim::Clocked<V>& sim, const FixedScanInput& in,
-                                const ScanDriveOptions& o = {}) {
-  const DisplaceFormats& f = kDisplaceFormats;
-  const unsigned sb = f.screen_bits, ub = f.unit_bits, hb = f.homog_bits;
-  const FixedScanSettings& s = in.settings;
-  dmvr::sim::Rng rng(o.seed);
-  sim->perspective_i = s.perspective;
-  sim->wrap_u_i = s.map.wrap_u;
-  sim->width_i = static_cast<unsigned>(s.width);
-  sim->height_i = static_cast<unsigned>(s.height);
-  sim->map_width_i = static_cast<unsigned>(s.map.width);
-  sim->map_height_i = static_cast<unsigned>(s.map.height);
-  sim->tri_valid_i = 0;
-  sim->tex_req_ready_i = 0;
-  sim->tex_rsp_valid_i = 0;
-  sim->pts_ready_i = 0;
-  sim->tris_ready_i = 0;
-  sim.reset();
+// A fragment of dmvr_displace_raster: the pixel and z at its centre.
+struct Fragment {
+  unsigned x, y;
+  int64_t z;
+  bool operator==(const Fragment&) const = default;
+};
 
-  const auto offer = [&](const std::array<FixedScanVertex, 3>& t) {
-    unsigned pos = 0;
-    for (const FixedScanVertex& v : t) {
-      for (const auto& [n, x] : {std::pair{sb, v.sx}, {sb, v.sy}, {ub, v.z}, {ub, v.q},
-                                 {ub, v.u}, {ub, v.v}}) {
-        detail::put_bits(sim->tri_data_i, pos, n, static_cast<std::uint64_t>(x));
-        pos += n;
+// One unit on the bench, dmvr_displace_scan or dmvr_displace_raster (which has no texture port
+// and sends fragments): its frame registers, the triangles waiting for it, its texture memory
+// and what it sent. eval() sets a cycle's inputs and takes what moves, tick() ends the cycle,
+// so that two units can share a clock (the dual pipeline).
+template <class V>
+class ScanBench {
+ public:
+  static constexpr bool kDisplaces = requires(V& v) { v.tex_req_valid_o; };
+
+  ScanBench(dmvr::sim::Clocked<V>& sim, const ScanDriveOptions& o, const std::string& name)
+      : sim_(sim), o_(o), rng_(o.seed), watchdog_(name, o.watchdog_cycles) {
+    if constexpr (kDisplaces) {
+      sim->tex_req_ready_i = 0;
+      sim->tex_rsp_valid_i = 0;
+      sim->pts_ready_i = 0;
+      sim->tris_ready_i = 0;
+    } else {
+      sim->frag_ready_i = 0;
+    }
+    sim->tri_valid_i = 0;
+  }
+
+  // The frame registers, while the unit is idle.
+  void frame(const FixedScanSettings& s) {
+    settings_ = s;
+    if constexpr (kDisplaces) {
+      sim_->perspective_i = s.perspective;
+      sim_->wrap_u_i = s.map.wrap_u;
+      sim_->map_width_i = static_cast<unsigned>(s.map.width);
+      sim_->map_height_i = static_cast<unsigned>(s.map.height);
+    }
+    sim_->width_i = static_cast<unsigned>(s.width);
+    sim_->height_i = static_cast<unsigned>(s.height);
+  }
+
+  // The unit numbers its points from reset on; the stream's from `first` on.
+  void number_from(std::uint32_t first) { number_base_ = first; }
+  std::deque<std::array<FixedScanVertex, 3>>& waiting() { return waiting_; }
+  const FixedScanStream& stream() const { return stream_; }
+  const std::vector<Fragment>& fragments() const { return fragments_; }
+
+  // A cycle's inputs (triangles are taken only while `take_triangles`), evaluated.
+  void eval(bool take_triangles = true) {
+    if (!tri_valid_ && !waiting_.empty()) {
+      tri_valid_ = !rng_.percent(o_.idle_percent);
+      if (tri_valid_) offer(waiting_.front());
+    }
+    sim_->tri_valid_i = tri_valid_;
+    bool moved = false;
+    if constexpr (kDisplaces) {
+      rsp_valid_ = rsp_valid_ || (!memory_.empty() && memory_.front().ready_at <= sim_.cycle());
+      const bool req_ready = !rng_.percent(o_.request_stall_percent);
+      const bool pts_ready = !rng_.percent(o_.stall_percent);
+      const bool tris_ready = take_triangles && !rng_.percent(o_.stall_percent);
+      sim_->tex_req_ready_i = req_ready;
+      sim_->tex_rsp_valid_i = rsp_valid_;
+      sim_->tex_rsp_data_i =
+          rsp_valid_ ? texture_response(settings_.map, memory_.front().taps) : 0;
+      sim_->pts_ready_i = pts_ready;
+      sim_->tris_ready_i = tris_ready;
+      sim_.eval();
+      if (sim_->tex_req_valid_o && req_ready) {
+        memory_.push_back({static_cast<std::uint64_t>(sim_->tex_req_data_o),
+                           sim_.cycle() + o_.texture_latency + rng_.below(o_.texture_jitter + 1)});
+        moved = true;
       }
-      for (const int64_t m : v.maximal) {
-        detail::put_bits(sim->tri_data_i, pos, hb, static_cast<std::uint64_t>(m));
-        pos += hb;
+      if (rsp_valid_ && sim_->tex_rsp_ready_o) {
+        memory_.pop_front();
+        rsp_valid_ = false;
+        moved = true;
+      }
+      if (sim_->pts_valid_o && pts_ready) {
+        take_point();
+        moved = true;
+      }
+      if (sim_->tris_valid_o && tris_ready) {
+        std::array<std::uint32_t, 3> t;
+        for (unsigned k = 0; k < 3; ++k)
+          t[k] = static_cast<std::uint32_t>(sim::port_bits(sim_->tris_data_o, 32 * k, 32)) -
+                 number_base_;
+        stream_.triangles.push_back(t);
+        moved = true;
+      }
+    } else {
+      const bool frag_ready = !rng_.percent(o_.stall_percent);
+      sim_->frag_ready_i = frag_ready;
+      sim_.eval();
+      if (sim_->frag_valid_o && frag_ready) {
+        const unsigned pb = kPixelBits, ub = kDisplaceFormats.unit_bits;
+        fragments_.push_back(
+            {static_cast<unsigned>(sim::port_bits(sim_->frag_data_o, 0, pb)),
+             static_cast<unsigned>(sim::port_bits(sim_->frag_data_o, pb, pb)),
+             sim::sign_extend(sim::port_bits(sim_->frag_data_o, 2 * pb, ub), ub)});
+        moved = true;
       }
     }
-  };
+    if (tri_valid_ && sim_->tri_ready_o) {
+      waiting_.pop_front();
+      tri_valid_ = false;
+      moved = true;
+    }
+    // Not a hang: nothing to do, or a triangle held back by the consumer (whose own watchdog
+    // watches it).
+    watchdog_.cycle(sim_.cycle(), moved || idle() || !take_triangles);
+  }
+  void tick() { sim_.rising_edge(); }
+
+  // Nothing waiting, nothing in flight.
+  bool idle() const {
+    return waiting_.empty() && !tri_valid_ && sim_->idle_o && memory_.empty();
+  }
+
+  ScanDriveResult counters() const {
+    ScanDriveResult r;
+    r.scanned = sim_->scanned_o;
+    r.degenerate = sim_->degenerate_o;
+    r.rows = sim_->rows_o;
+    r.error = sim_->error_o;
+    r.overflow = sim_->overflow_o;
+    return r;
+  }
+
+ private:
+  // A fragment's column and row: $clog2(MAX_IMAGE_SIDE) bits.
+  static constexpr unsigned kPixelBits =
+      std::bit_width(static_cast<unsigned>(kDisplaceFormats.max_side - 1));
+
+  void offer(const std::array<FixedScanVertex, 3>& t) {
+    const DisplaceFormats& f = kDisplaceFormats;
+    const unsigned sb = f.screen_bits, ub = f.unit_bits, hb = f.homog_bits;
+    unsigned pos = 0;
+    const auto put = [&](unsigned n, int64_t x) {
+      sim::set_port_bits(sim_->tri_data_i, pos, n, static_cast<std::uint64_t>(x));
+      pos += n;
+    };
+    for (const FixedScanVertex& v : t) {
+      put(sb, v.sx);
+      put(sb, v.sy);
+      put(ub, v.z);
+      if constexpr (kDisplaces) {
+        for (const int64_t x : {v.q, v.u, v.v}) put(ub, x);
+        for (const int64_t m : v.maximal) put(hb, m);
+      }
+    }
+  }
+
+  void take_point() {
+    const unsigned hb = kDisplaceFormats.homog_bits;
+    ScanPoint<std::array<int64_t, 4>> p{};
+    for (unsigned c = 0; c < 4; ++c)
+      p.point[c] = sim::sign_extend(sim::port_bits(sim_->pts_data_o, c * hb, hb), hb);
+    p.role = static_cast<ScanRole>(sim::port_bits(sim_->pts_data_o, 4 * hb, kScanRoleBits));
+    p.crossing = static_cast<std::int32_t>(sim::sign_extend(
+        sim::port_bits(sim_->pts_data_o, 4 * hb + kScanRoleBits, kScanCrossingBits),
+        kScanCrossingBits));
+    stream_.points.push_back(p);
+  }
 
   struct Request {
     std::uint64_t taps, ready_at;
   };
-  std::deque<Request> memory;
-  ScanDriveResult r;
-  dmvr::sim::Watchdog watchdog("dmvr_displace_scan", o.watchdog_cycles);
-  std::size_t next = 0;
-  bool tri_valid = false, rsp_valid = false;
+  dmvr::sim::Clocked<V>& sim_;
+  ScanDriveOptions o_;
+  dmvr::sim::Rng rng_;
+  dmvr::sim::Watchdog watchdog_;
+  FixedScanSettings settings_;
+  std::deque<std::array<FixedScanVertex, 3>> waiting_;
+  bool tri_valid_ = false, rsp_valid_ = false;
+  std::uint32_t number_base_ = 0;
+  std::deque<Request> memory_;
+  FixedScanStream stream_;
+  std::vector<Fragment> fragments_;
+};
+
+// Clocks the bench until its unit is done; returns the cycles.
+template <class V>
+std::uint64_t run_to_idle(ScanBench<V>& bench, dmvr::sim::Clocked<V>& sim) {
   const std::uint64_t start = sim.cycle();
   while (true) {
-    if (!tri_valid && next < in.triangles.size()) {
-      tri_valid = !rng.percent(o.idle_percent);
-      if (tri_valid) offer(in.triangles[next]);
+    bench.eval();
+    const bool done = bench.idle();
+    bench.tick();
+    if (done) return sim.cycle() - start;
+  }
+}
+
+// Runs `in` through the unit from reset.
+template <class V>
+ScanDriveResult drive_scan_unit(dmvr::sim::Clocked<V>& sim, const FixedScanInput& in,
+                                const ScanDriveOptions& o = {}) {
+  ScanBench<V> bench(sim, o, "dmvr_displace_scan");
+  bench.frame(in.settings);
+  sim.reset();
+  bench.waiting().assign(in.triangles.begin(), in.triangles.end());
+  const std::uint64_t cycles = run_to_idle(bench, sim);
+  ScanDriveResult r = bench.counters();
+  r.cycles = cycles;
+  r.stream = bench.stream();
+  return r;
+}
+
+// The two passes of a frame (docs/interfaces.md §12.7): the displacement pass and the second
+// pass over its mesh (dmvr::fixed_second_pass).
+struct TwoPassResult {
+  ScanDriveResult first;   // its cycles until the displacement unit was done
+  ScanDriveResult second;  // single: its stream and cycles; dual: the raster unit's counters
+  std::vector<Fragment> fragments;  // dual: the raster unit's
+  std::uint64_t cycles = 0;         // the frame's
+  ScanStats counts;                 // of the second pass's input: dropped, saturated
+};
+
+// The single pipeline: the unit runs the first pass, then the second over the first's stream
+// with its frame registers changed (no reset between: its point numbers go on, and the second
+// stream's are given from 0).
+template <class V>
+TwoPassResult drive_single_pipeline(dmvr::sim::Clocked<V>& sim, const FixedScanInput& in,
+                                    const ScanDriveOptions& o = {}) {
+  TwoPassResult r;
+  r.first = drive_scan_unit(sim, in, o);
+  const FixedScanInput second =
+      fixed_second_pass(r.first.stream, in.settings.width, in.settings.height, r.counts);
+  ScanBench<V> bench(sim, o, "dmvr_displace_scan (second pass)");
+  bench.frame(second.settings);
+  bench.number_from(static_cast<std::uint32_t>(r.first.stream.points.size()));
+  bench.waiting().assign(second.triangles.begin(), second.triangles.end());
+  const std::uint64_t cycles = run_to_idle(bench, sim);
+  r.second = bench.counters();
+  r.second.cycles = cycles;
+  r.second.stream = bench.stream();
+  r.cycles = r.first.cycles + r.second.cycles;
+  return r;
+}
+
+// The dual pipeline: the displacement unit `a` and the raster unit `b` (dmvr_displace_raster)
+// on one clock; each triangle `a` sends goes, projected, into a queue of `queue_depth` before
+// `b` (the projection itself is the host's, not timed), and `a` sends no triangle while the
+// queue is full.
+template <class V, class R>
+TwoPassResult drive_dual_pipeline(dmvr::sim::Clocked<V>& a, dmvr::sim::Clocked<R>& b,
+                                  const FixedScanInput& in, const ScanDriveOptions& o = {},
+                                  std::size_t queue_depth = 16) {
+  ScanBench<V> first(a, o, "dmvr_displace_scan");
+  ScanDriveOptions ob = o;
+  ob.seed = o.seed ^ 0x5bd1e995u;
+  ScanBench<R> second(b, ob, "dmvr_displace_raster");
+  first.frame(in.settings);
+  second.frame(fixed_second_pass_settings(in.settings.width, in.settings.height));
+  a.reset();
+  b.reset();
+  first.waiting().assign(in.triangles.begin(), in.triangles.end());
+  TwoPassResult r;
+  std::array<FixedScanVertex, 3> projected;
+  std::size_t forwarded = 0;
+  bool first_done = false;
+  while (true) {
+    first.eval(second.waiting().size() < queue_depth);
+    second.eval();
+    for (; forwarded < first.stream().triangles.size(); ++forwarded)
+      if (fixed_second_pass_triangle(first.stream(), first.stream().triangles[forwarded],
+                                     projected, r.counts))
+        second.waiting().push_back(projected);
+    if (!first_done && first.idle()) {
+      first_done = true;
+      r.first.cycles = r.cycles + 1;
     }
-    rsp_valid = rsp_valid || (!memory.empty() && memory.front().ready_at <= sim.cycle());
-    const std::uint64_t rsp = rsp_valid ? texture_response(s.map, memory.front().taps) : 0;
-    const bool req_ready = !rng.percent(o.request_stall_percent);
-    const bool pts_ready = !rng.percent(o.stall_percent);
-    const bool tris_ready = !rng.percent(o.stall_percent);
-    sim->tri_valid_i = tri_valid;
-    sim->tex_req_ready_i = req_ready;
-    sim->tex_rsp_valid_i = rsp_valid;
-    sim->tex_rsp_data_i = rsp;
-    sim->pts_ready_i = pts_ready;
-    sim->tris_ready_i = tris_ready;
-    sim.eval();
-    bool moved = false;
-    if (tri_valid && sim->tri_ready_o) {
-      ++next;
-      tri_valid = false;
-      moved = true;
-    }
-    if (sim->tex_req_valid_o && req_ready) {
-      memory.push_back({static_cast<std::uint64_t>(sim->tex_req_data_o),
-                        sim.cycle() + o.texture_latency + rng.below(o.texture_jitter + 1)});
-      moved = true;
-    }
-    if (rsp_valid && sim->tex_rsp_ready_o) {
-      memory.pop_front();
-      rsp_valid = false;
-      moved = true;
-    }
-    if (sim->pts_valid_o && pts_ready) {
-      ScanPoint<std::array<int64_t, 4>> p{};
-      for (unsigned c = 0; c < 4; ++c)
-        p.point[c] = detail::sign_extend(detail::get_bits(sim->pts_data_o, c * hb, hb), hb);
-      p.role = static_cast<ScanRole>(detail::get_bits(sim->pts_data_o, 4 * hb, kScanRoleBits));
-      p.crossing = static_cast<std::int32_t>(detail::sign_extend(
-          detail::get_bits(sim->pts_data_o, 4 * hb + kScanRoleBits, kScanCrossingBits),
-          kScanCrossingBits));
-      r.stream.points.push_back(p);
-      moved = true;
-    }
-    if (sim->tris_valid_o && tris_ready) {
-      r.stream.triangles.push_back(
-          {static_cast<std::uint32_t>(detail::get_bits(sim->tris_data_o, 0, 32)),
-           static_cast<std::uint32_t>(detail::get_bits(sim->tris_data_o, 32, 32)),
-           static_cast<std::uint32_t>(detail::get_bits(sim->tris_data_o, 64, 32))});
-      moved = true;
-    }
-    watchdog.cycle(sim.cycle(), moved);
-    const bool done = next == in.triangles.size() && !tri_valid && sim->idle_o && memory.empty();
-    sim.tick();
+    const bool done = first_done && second.idle();
+    first.tick();
+    second.tick();
+    ++r.cycles;
     if (done) break;
   }
-  r.cycles = sim.cycle() - start;
-  r.scanned = sim->scanned_o;
-  r.degenerate = sim->degenerate_o;
-  r.rows = sim->rows_o;
-  r.error = sim->error_o;
-  r.overflow = sim->overflow_o;
+  const std::uint64_t first_cycles = r.first.cycles;
+  r.first = first.counters();
+  r.first.cycles = first_cycles;
+  r.first.stream = first.stream();
+  r.second = second.counters();
+  r.second.cycles = r.cycles;
+  r.fragments = second.fragments();
   return r;
 }
 
