@@ -1,8 +1,9 @@
 // dmvr_displace_emitter: the scan displacement unit's mesh emitter: it numbers and sends the
 // displaced points, gathers each region's boundary from the control's steps, and triangulates
 // the region between two of its corners.
-//   Latency   : a point in -> out 1 cycle; per region, after its last step, a copy and a corner
-//               pass of one cycle per boundary point, one cycle per pair of corners and two
+//   Latency   : a point in -> out 1 cycle; per region, after its last step, a copy of one
+//               cycle per boundary point (and one per chain), then, while the next region's
+//               steps come in, one cycle per pair of corners, five to start the walk and one
 //               per triangle
 //   Interfaces: step_* the control's steps (valid/ready), pt_* dmvr_displace_point's points
 //               (valid/ready), out_* the point stream, tri_* the triangle stream (valid/ready)
@@ -68,7 +69,7 @@ module dmvr_displace_emitter #(
   localparam int unsigned Corners   = 8;
   localparam logic [1:0]  NoVertex  = 2'd3;
   localparam int unsigned EntryBits = 2 + 5 + SB + 32;
-  localparam int unsigned PolyBits  = EntryBits - 2;  // an entry without its vertex
+  localparam int unsigned PolyBits  = SB + 32;  // an entry's x and number
 
   // A point of a region's boundary.
   typedef struct packed {
@@ -118,20 +119,26 @@ module dmvr_displace_emitter #(
     joined = same_v[{a, b}];
   endfunction
 
-  // ---- state ----
-  typedef enum logic [3:0] {
+  // ---- state: the gathering of a region (its steps, then its boundary copied into poly_q),
+  // and the triangulation of the last one copied, which runs while the next is gathered ----
+  typedef enum logic [2:0] {
     Steps,       // take steps and points
     AppendEnd,   // the lower row's right end goes last
-    Copy,        // the boundary in order, joined vertices merged, into poly_q
+    Copy,        // the boundary in order, joined vertices merged, into poly_q, and its corners
     CopyLast,
-    FixFirst,
-    CornerScan,
-    Select,
-    WalkRead,
-    WalkStep,
-    Finish
+    Corners3     // the corners whose neighbourhood holds the first point: 0, 1 and n - 1
   } state_e;
   state_e state_q;
+  typedef enum logic [1:0] {
+    WalkIdle,
+    Select,
+    WalkRead,
+    WalkStep
+  } walk_e;
+  walk_e walk_q;
+  // A region copied and to triangulate (poly_q holds it), a pulse from the gathering.
+  logic walk_start;
+  logic walk_flip_q;  // its triangle's turn
 
   // ---- outputs ----
   logic out_in_ready, tri_in_ready, tri_push;
@@ -140,8 +147,10 @@ module dmvr_displace_emitter #(
   assign take_point   = state_q == Steps && step_valid_i &&
                         step.kind == dmvr_displace_pkg::STEP_POINT && pt_valid_i && out_in_ready;
   assign pt_ready_o   = take_point;
+  // A region's copy waits for the last one's triangulation, which reads poly_q.
   assign step_ready_o = state_q == Steps && step_valid_i &&
-                        (step.kind != dmvr_displace_pkg::STEP_POINT || take_point);
+                        (step.kind == dmvr_displace_pkg::STEP_POINT ? take_point :
+                         step.kind != dmvr_displace_pkg::STEP_REGION || walk_q == WalkIdle);
 
   dmvr_skid_buffer #(
     .Width(PointBits)
@@ -169,7 +178,8 @@ module dmvr_displace_emitter #(
     .out_data_o (tri_data_o)
   );
 
-  assign idle_o       = state_q == Steps && !step_valid_i && !out_valid_o && !tri_valid_o;
+  assign idle_o       = state_q == Steps && walk_q == WalkIdle && !step_valid_i && !out_valid_o &&
+                        !tri_valid_o;
 
   // ---- the step's boundary entry ----
   entry_t step_entry;
@@ -192,37 +202,38 @@ module dmvr_displace_emitter #(
   logic          read_valid_q;      // a read issued last cycle
   logic [1:0]    read_chain_q;
   entry_t        rows_rd_q, right_rd_q, left_rd_q;
-  // A boundary point once copied: its lines, x and number.
+  // A boundary point once copied (its lines are the corners' business): x and number.
   typedef struct packed {
-    logic [4:0]           lines;
     logic signed [SB-1:0] x;
     logic [31:0]          number;
   } poly_t;
   poly_t         poly_rd_q;
   entry_t        copied;
-  entry_t        pending_q, first_q;
+  entry_t        pending_q;
+  logic [1:0]    first_vertex_q;   // point 0's vertex (NoVertex if none)
   logic          has_pending_q;
   logic [PA:0]   n_poly_q;          // entries in poly_q
 
   // ---- corners, the pair, the walk ----
-  logic [PA:0]   scan_q;            // corner scan: reads issued
-  logic [4:0]    lines_prev_q, lines_cur_q;
-  logic [PA-1:0] corner_q [Corners];
-  logic [3:0]    n_corners_q;
+  // A corner shares no line with both its neighbours. The copy finds those of points 2 to
+  // n - 2 as it writes them, in order; Corners3 adds 0, 1 and n - 1, whose neighbourhoods hold
+  // point 0 (its lines are final only then).
+  logic [4:0]    lines_0_q, lines_1_q, lines_2_q;  // points 0, 1 and 2
+  logic [4:0]    lines_back2_q, lines_back1_q;  // the last two written
+  logic [PA-1:0] corner_q [Corners];            // in order along the boundary
+  logic [3:0]    n_corners_q;                   // at most Corners
+  logic          corners_over_q;                // the copy found more than Corners
   logic [2:0]    pair_a_q, pair_b_q;
   logic [PA:0]   best_q;
   logic [PA-1:0] s_q, e_q;
   logic [PA:0]   i_q, k_q, nu_q, nl_q;
   // The walk's points: the current and next of each path.
-  typedef struct packed {
-    logic signed [SB-1:0] x;
-    logic [31:0]          number;
-  } walk_t;
-  walk_t         cur_u_q, next_u_q, next_l_q;
+  poly_t         cur_u_q, next_u_q, next_l_q;
   logic [31:0]   cur_l_q;
   logic          rightwards_q;
-  logic [2:0]    walk_read_q;       // the walk's reads: S, E, upper(1), lower(1); 5 a step's
+  logic [2:0]    walk_read_q;       // the walk's first reads: S, E, upper(1), lower(1)
   logic          walk_upper_q;      // which side the last step read for
+  logic          walk_fresh_q;      // that read is in poly_rd_q now
 
   assign copied = read_chain_q == 2'd1 ? right_rd_q : read_chain_q == 2'd3 ? left_rd_q :
                   rows_rd_q;
@@ -232,20 +243,24 @@ module dmvr_displace_emitter #(
     wrap = PA'(j >= (PA + 2)'(n) ? j - (PA + 2)'(n) : j);
   endfunction
 
-  // The walk's next step (ScanControl::triangulate_loop).
+  // The walk's next step (ScanControl::triangulate_loop), one a cycle: the side that stepped
+  // last cycle has its next point straight from the read.
+  poly_t next_u, next_l;
+  assign next_u = walk_fresh_q && walk_upper_q ? poly_rd_q : next_u_q;
+  assign next_l = walk_fresh_q && !walk_upper_q ? poly_rd_q : next_l_q;
   logic upper_step;
   always_comb begin
     if (i_q + 1 == nu_q || k_q + 1 == nl_q) upper_step = k_q + 1 == nl_q;
     else if (i_q + 2 == nu_q || k_q + 2 == nl_q) upper_step = i_q + 2 != nu_q;
     else if (i_q + k_q == 1) upper_step = i_q == 0;
-    else if (rightwards_q) upper_step = !(next_l_q.x < next_u_q.x);
-    else upper_step = !(next_u_q.x < next_l_q.x);
+    else if (rightwards_q) upper_step = !(next_l.x < next_u.x);
+    else upper_step = !(next_u.x < next_l.x);
   end
   logic [31:0] ta, tb, tc;
   assign ta     = cur_u_q.number;
-  assign tb     = upper_step ? next_u_q.number : next_l_q.number;
+  assign tb     = upper_step ? next_u.number : next_l.number;
   assign tc     = cur_l_q;
-  assign tri_in = flip_q ? {tb, tc, ta} : {tc, tb, ta};
+  assign tri_in = walk_flip_q ? {tb, tc, ta} : {tc, tb, ta};
 
   // ---- RAM reads (registered) ----
   logic [CA:0]   rows_ra;
@@ -265,9 +280,7 @@ module dmvr_displace_emitter #(
     right_ra = copy_at_q[CA-1:0];
     left_ra  = CA'(copy_at_q - (CA + 1)'(1));
     poly_ra  = '0;
-    unique case (state_q)
-      CornerScan: poly_ra = scan_q == '0 ? PA'(n_poly_q - (PA + 1)'(1)) :
-                            scan_q - (PA + 1)'(1) == n_poly_q ? '0 : PA'(scan_q - (PA + 1)'(1));
+    unique case (walk_q)
       WalkRead: begin
         unique case (walk_read_q)
           3'd0: poly_ra = s_q;
@@ -288,6 +301,37 @@ module dmvr_displace_emitter #(
   // ---- the sequence ----
   logic overflow_q;
   assign overflow_o = overflow_q;
+
+  // The copy writes the pending point once the next is not joined with it, and the last in
+  // CopyLast, unless it is a vertex joined with the first (whose lines then take its own).
+  // Then Corners3 completes the corners, and a region of three or more points is
+  // triangulated.
+  logic closes_on_first, poly_we;
+  assign closes_on_first = has_pending_q && n_poly_q != '0 &&
+                           joined(same, pending_q.vertex, first_vertex_q);
+  assign poly_we = state_q == Copy ? read_valid_q && has_pending_q &&
+                                     !joined(same, pending_q.vertex, copied.vertex) :
+                   state_q == CopyLast && has_pending_q && !closes_on_first;
+  assign walk_start = state_q == Corners3 && n_poly_q >= 3;
+
+  // The corners of Corners3: 0, 1 and n - 1 first, the copy's between, n - 1 last.
+  logic          corner_0, corner_1, corner_last;
+  logic [1:0]    n_front;
+  logic [4:0]    n_all;
+  logic [PA-1:0] corners_all [Corners];
+  always_comb begin
+    corner_0    = (lines_back1_q & lines_0_q & lines_1_q) == '0;
+    corner_1    = (lines_0_q & lines_1_q & lines_2_q) == '0;
+    corner_last = (lines_back2_q & lines_back1_q & lines_0_q) == '0;
+    n_front     = 2'(corner_0) + 2'(corner_1);
+    n_all       = 5'(n_corners_q) + 5'(n_front) + 5'(corner_last);
+    for (int k = 0; k < Corners; k++) begin
+      if (k >= 32'(n_front)) corners_all[k] = corner_q[3'(k) - 3'(n_front)];
+      else corners_all[k] = PA'(k == 0 && corner_0 ? 0 : 1);
+      if (corner_last && k == 32'(n_corners_q) + 32'(n_front))
+        corners_all[k] = PA'(n_poly_q - (PA + 1)'(1));
+    end
+  end
 
   always_ff @(posedge clk_i) begin
     if (rst_i) begin
@@ -314,6 +358,8 @@ module dmvr_displace_emitter #(
                 copy_at_q     <= '0;
                 has_pending_q <= 1'b0;
                 n_poly_q      <= '0;
+                n_corners_q   <= '0;
+                corners_over_q <= 1'b0;
               end
               dmvr_displace_pkg::STEP_TRIANGLE: begin
                 n_upper_q <= '0;
@@ -410,11 +456,6 @@ module dmvr_displace_emitter #(
             if (has_pending_q && joined(same, pending_q.vertex, copied.vertex)) begin
               pending_q.lines <= pending_q.lines | copied.lines;
             end else begin
-              if (has_pending_q) begin
-                poly_q[n_poly_q[PA-1:0]] <= pending_q[PolyBits-1:0];
-                if (n_poly_q == '0) first_q <= pending_q;
-                n_poly_q <= n_poly_q + 1;
-              end
               pending_q     <= copied;
               has_pending_q <= 1'b1;
             end
@@ -425,48 +466,65 @@ module dmvr_displace_emitter #(
           // The last read's entry, then the pending one: dropped into the first when they are
           // joined vertices.
           // (Copy issues no read in its last cycle: none is in flight.)
-          if (has_pending_q) begin
-            if (n_poly_q != '0 && joined(same, pending_q.vertex, first_q.vertex)) begin
-              first_q.lines <= first_q.lines | pending_q.lines;
-              state_q       <= FixFirst;
-            end else begin
-              poly_q[n_poly_q[PA-1:0]] <= pending_q[PolyBits-1:0];
-              n_poly_q <= n_poly_q + 1;
-              state_q  <= n_poly_q + 1 >= 3 ? CornerScan : Finish;
-            end
-          end else begin
-            state_q <= Finish;
-          end
-          scan_q      <= '0;
-          n_corners_q <= '0;
+          if (closes_on_first) lines_0_q <= lines_0_q | pending_q.lines;
           has_pending_q <= 1'b0;
+          state_q       <= Corners3;
         end
 
-        FixFirst: begin
-          poly_q[0] <= first_q[PolyBits-1:0];
-          state_q   <= n_poly_q >= 3 ? CornerScan : Finish;
-        end
-
-        CornerScan: begin
-          // Reads n-1, 0, 1, ..., n-1, 0; each read after the second completes the window of
-          // the point before it.
-          if (scan_q <= n_poly_q + 1) scan_q <= scan_q + 1;
-          if (scan_q >= 1 && scan_q <= n_poly_q + 2) begin
-            lines_prev_q <= lines_cur_q;
-            lines_cur_q  <= poly_rd_q.lines;
-            if (scan_q >= 3 && (lines_prev_q & lines_cur_q & poly_rd_q.lines) == '0) begin
-              if (n_corners_q == 4'(Corners)) overflow_q <= 1'b1;
-              else begin
-                corner_q[n_corners_q[2:0]] <= PA'(scan_q - (PA + 1)'(3));
-                n_corners_q <= n_corners_q + 1;
-              end
-            end
+        Corners3: begin
+          if (n_poly_q >= 3) begin
+            for (int k = 0; k < Corners; k++) corner_q[k] <= corners_all[k];
+            n_corners_q <= n_all > 5'(Corners) ? 4'(Corners) : 4'(n_all);
+            if (corners_over_q || n_all > 5'(Corners)) overflow_q <= 1'b1;
           end
-          if (scan_q == n_poly_q + 2) begin
-            state_q  <= Select;
-            pair_a_q <= 3'd0;
-            pair_b_q <= 3'd1;
-            best_q   <= '0;
+          state_q <= Steps;
+        end
+
+        default: state_q <= Steps;
+      endcase
+      if (poly_we) begin
+        poly_q[n_poly_q[PA-1:0]] <= pending_q[PolyBits-1:0];
+        n_poly_q      <= n_poly_q + 1;
+        lines_back2_q <= lines_back1_q;
+        lines_back1_q <= pending_q.lines;
+        if (n_poly_q == '0) begin
+          first_vertex_q <= pending_q.vertex;
+          lines_0_q      <= pending_q.lines;
+        end
+        if (n_poly_q == 1) lines_1_q <= pending_q.lines;
+        if (n_poly_q == 2) lines_2_q <= pending_q.lines;
+        // Point n - 1 has both its neighbours now (from point 2 on, the copy's corners).
+        if (n_poly_q >= 3 && (lines_back2_q & lines_back1_q & pending_q.lines) == '0) begin
+          if (n_corners_q == 4'(Corners)) corners_over_q <= 1'b1;
+          else begin
+            corner_q[n_corners_q[2:0]] <= PA'(n_poly_q - (PA + 1)'(1));
+            n_corners_q <= n_corners_q + 1;
+          end
+        end
+      end
+      // The region's lower row becomes the next one's upper row, and its sides empty.
+      if (state_q == Corners3) begin
+        upper_half_q <= !upper_half_q;
+        n_upper_q    <= n_lower_q;
+        n_right_q    <= '0;
+        n_lower_q    <= '0;
+        n_left_q     <= '0;
+      end
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (rst_i) begin
+      walk_q <= WalkIdle;
+    end else begin
+      unique case (walk_q)
+        WalkIdle: begin
+          if (walk_start) begin
+            walk_q      <= Select;
+            walk_flip_q <= flip_q;
+            pair_a_q    <= 3'd0;
+            pair_b_q    <= 3'd1;
+            best_q      <= '0;
           end
         end
 
@@ -474,7 +532,7 @@ module dmvr_displace_emitter #(
           if (n_corners_q < 2) begin
             s_q <= '0;
             e_q <= PA'(n_poly_q >> 1);
-            state_q <= WalkRead;
+            walk_q <= WalkRead;
             walk_read_q <= 3'd0;
           end else begin
             logic [PA:0] between, fewer;
@@ -495,71 +553,61 @@ module dmvr_displace_emitter #(
               pair_a_q <= pair_a_q + 1;
               pair_b_q <= pair_a_q + 2;
             end else begin
-              state_q     <= WalkRead;
+              walk_q      <= WalkRead;
               walk_read_q <= 3'd0;
             end
           end
         end
 
         WalkRead: begin
-          // Reads S, E, upper(1) and lower(1), one a cycle; later one read after each step.
-          if (walk_read_q <= 3'd4) walk_read_q <= walk_read_q + 1;
+          // Reads S, E, upper(1) and lower(1), one a cycle.
+          walk_read_q <= walk_read_q + 1;
           unique case (walk_read_q)
             3'd1: begin
-              cur_u_q <= {poly_rd_q.x, poly_rd_q.number};
+              cur_u_q <= poly_rd_q;
               cur_l_q <= poly_rd_q.number;
             end
             3'd2: rightwards_q <= !(poly_rd_q.x < cur_u_q.x);
-            3'd3: next_u_q <= {poly_rd_q.x, poly_rd_q.number};
+            3'd3: next_u_q <= poly_rd_q;
             3'd4: begin
-              next_l_q <= {poly_rd_q.x, poly_rd_q.number};
+              next_l_q <= poly_rd_q;
               i_q      <= '0;
               k_q      <= '0;
               nu_q     <= (PA + 1)'(e_q) - (PA + 1)'(s_q) + 1;
               nl_q     <= n_poly_q - ((PA + 1)'(e_q) - (PA + 1)'(s_q)) + 1;
-              state_q  <= WalkStep;
-            end
-            3'd5: begin
-              if (walk_upper_q) next_u_q <= {poly_rd_q.x, poly_rd_q.number};
-              else next_l_q <= {poly_rd_q.x, poly_rd_q.number};
-              state_q <= WalkStep;
+              walk_fresh_q <= 1'b0;
+              walk_q   <= WalkStep;
             end
             default: ;
           endcase
         end
 
         WalkStep: begin
+          // A triangle a cycle; the read issued for the side that steps is its next point.
+          next_u_q     <= next_u;
+          next_l_q     <= next_l;
+          walk_fresh_q <= 1'b0;
           if (!(i_q + 1 < nu_q || k_q + 1 < nl_q)) begin
-            state_q <= Finish;
+            walk_q  <= WalkIdle;
           end else if (tri_in_ready) begin
             walk_upper_q <= upper_step;
-            walk_read_q  <= 3'd5;
-            state_q      <= WalkRead;
+            walk_fresh_q <= 1'b1;
             if (upper_step) begin
-              cur_u_q <= next_u_q;
+              cur_u_q <= next_u;
               i_q     <= i_q + 1;
             end else begin
-              cur_l_q <= next_l_q.number;
+              cur_l_q <= next_l.number;
               k_q     <= k_q + 1;
             end
           end
         end
 
-        Finish: begin
-          upper_half_q <= !upper_half_q;
-          n_upper_q    <= n_lower_q;
-          n_right_q    <= '0;
-          n_lower_q    <= '0;
-          n_left_q     <= '0;
-          state_q      <= Steps;
-        end
-
-        default: state_q <= Steps;
+        default: walk_q <= WalkIdle;
       endcase
     end
   end
 
-  assign tri_push = state_q == WalkStep && (i_q + 1 < nu_q || k_q + 1 < nl_q) && tri_in_ready;
+  assign tri_push = walk_q == WalkStep && (i_q + 1 < nu_q || k_q + 1 < nl_q) && tri_in_ready;
 
 endmodule
 

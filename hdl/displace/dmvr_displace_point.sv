@@ -2,7 +2,8 @@
 // two samples at an exact parameter, its texture coordinates divided, its four texels fetched and
 // filtered, and the point displaced.
 //   Latency   : SCREEN_BITS + UNIT_BITS + 3 cycles in -> texture request (56), one cycle
-//               texture response -> out; one point per cycle
+//               texture response -> out; one point per cycle; SCREEN_BITS + 1 cycles in ->
+//               tagged_* (27; with perspective and a wrapping map 55, beside the request)
 //   Interfaces: in_* point jobs (valid/ready), tex_req_* / tex_rsp_* the texture port (in order,
 //               any latency, valid/ready), out_* points (valid/ready), frame registers
 //   Model     : cpp_model/include/dmvr/fixed/scan_point.h  dmvr::fixed_scan_sample(),
@@ -22,6 +23,10 @@
 //   each, one response per request, in request order.
 //   out_data_o, LSB first: the sample[S] (u and v those the sampler used), the displaced point
 //   H = (x, y, z, w) [4 x HOMOG_BITS], tag[TagBits].
+//   tagged_*: a pulse with the sample of a job whose tag is not 0, long before its point:
+//   sample[S], tag[TagBits]. It comes as the job leaves the interpolation, with u = u·q and
+//   v = v·q (right in screen interpolation); with perspective_i and wrap_u_i (u is needed to
+//   unwrap) as it leaves the division, with u and v divided.
 //   Frame registers (constant while jobs are in flight): perspective_i (u = (u·q)/q, else u·q
 //   is u), wrap_u_i, map_width_i and map_height_i (1..2^M).
 // Structure: the front (dividers for t and for the offset, the interpolation, dividers for u and
@@ -69,7 +74,10 @@ module dmvr_displace_point #(
 
   output logic                out_valid_o,
   input  logic                out_ready_i,
-  output logic [OutWidth-1:0] out_data_o
+  output logic [OutWidth-1:0] out_data_o,
+
+  output logic                tagged_valid_o,
+  output logic [TagBits+S-1:0] tagged_data_o
 );
 
   if (TagBits < 1) begin : g_bad_tag_bits
@@ -259,6 +267,13 @@ module dmvr_displace_point #(
     else if (en) lerp_valid_q <= d1_valid;
   end
 
+  dmvr_displace_pkg::displace_sample_t lerp_tagged;  // the tagged_* sample after interpolation
+  always_comb begin
+    lerp_tagged   = lerp_q;
+    lerp_tagged.u = lerp_q.uq;
+    lerp_tagged.v = lerp_q.vq;
+  end
+
   // ---- u = floor(u·q·2^UF / q), v likewise, on magnitudes ----
   localparam int unsigned TexDividendBits = TB - 1 + UF;
   localparam int unsigned D2Side = 2 + 2 * TB + TagBits;
@@ -402,6 +417,12 @@ module dmvr_displace_point #(
   logic req_in_ready, pend_in_ready, push;
   assign push = taps_valid_q && req_in_ready && pend_in_ready;
   assign en   = !taps_valid_q || (req_in_ready && pend_in_ready);
+
+  logic tag_after_division;
+  assign tag_after_division = perspective_i && wrap_u_i;
+  assign tagged_valid_o = tag_after_division ? push && taps_tag_q != '0 :
+                                               en && lerp_valid_q && lerp_tag_q != '0;
+  assign tagged_data_o  = tag_after_division ? {taps_tag_q, taps_q} : {lerp_tag_q, lerp_tagged};
 
   logic [$clog2(PendDepth + 1)-1:0] unused_req_level, unused_pend_level;
   dmvr_fifo_sync #(

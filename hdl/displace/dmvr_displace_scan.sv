@@ -13,7 +13,8 @@
 //   region by region, sending point jobs to dmvr_displace_point and steps to
 //   dmvr_displace_emitter, which sends the points and triangulates the regions. A FIFO of
 //   PointDepth points lets the point unit run on while the emitter triangulates, and the
-//   control takes each row end's sample (tagged in its job) as it leaves the point unit.
+//   control takes each row end's sample (tagged in its job) as soon as the point unit has it
+//   (dmvr_displace_point's tagged_*).
 //   idle_o: nothing in flight and no triangle waiting. error_o (sticky): the control's check
 //   failed; overflow_o (sticky): a row, a side or a region's corners exceeded the emitter's
 //   capacity. Either makes the frame's mesh wrong, and the host refuses it.
@@ -83,10 +84,10 @@ module dmvr_displace_scan #(
   logic [StepBits-1:0] c2e_data;
   logic [OutBits-1:0]  p2f_data;
   logic [EmitBits-1:0] f2e_data;
-  logic                row_valid, control_idle, emitter_idle;
-
-  // A row end's sample, as it leaves the point unit.
-  assign row_valid = p2f_valid && p2f_ready && p2f_data[S+4*HB +: 2] != 2'b00;
+  logic                control_idle, emitter_idle;
+  // A row end's sample (its job is tagged), as soon as the point unit has it.
+  logic                row_valid;
+  logic [2+S-1:0]      row_data;
 
   dmvr_displace_control u_control (
     .clk_i        (clk_i),
@@ -105,8 +106,8 @@ module dmvr_displace_scan #(
     .step_ready_i (c2e_ready),
     .step_data_o  (c2e_data),
     .row_valid_i  (row_valid),
-    .row_right_i  (p2f_data[S+4*HB+1]),
-    .row_sample_i (p2f_data[S-1:0]),
+    .row_right_i  (row_data[S+1]),
+    .row_sample_i (row_data[S-1:0]),
     .idle_o       (control_idle),
     .error_o      (error_o),
     .scanned_o    (scanned_o),
@@ -135,7 +136,9 @@ module dmvr_displace_scan #(
     .tex_rsp_data_i (tex_rsp_data_i),
     .out_valid_o    (p2f_valid),
     .out_ready_i    (p2f_ready),
-    .out_data_o     (p2f_data)
+    .out_data_o     (p2f_data),
+    .tagged_valid_o (row_valid),
+    .tagged_data_o  (row_data)
   );
 
   logic [$clog2(PointDepth + 1)-1:0] unused_level;
@@ -177,8 +180,9 @@ module dmvr_displace_scan #(
 
   assign idle_o = control_idle && emitter_idle;
 
+  // The emitter takes a point's sx and H; its sample's other fields and its tag came earlier.
   logic unused;
-  assign unused = ^unused_level;
+  assign unused = ^{unused_level, p2f_data[S-1:SB], p2f_data[S+4*HB +: 2]};
 
 endmodule
 

@@ -82,8 +82,14 @@ dmvr_add_unit_test(dmvr_displace_scan LIBRARIES dmvr_rtl_displace_scan dmvr_disp
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dmvr_displace_scan.cpp)
 target_include_directories(test_dmvr_displace_scan PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 # The whole unit (which holds the point datapath) for xc7 only: about 7 minutes, and xcv's run
-# adds as much again to CI (docs/displacement.md has both).
-dmvr_add_synth(dmvr_displace_scan TOP dmvr_displace_scan FAMILIES xc7
+# adds more than as much again to CI; DMVR_SYNTH_XCV_SCAN adds it (docs/displacement.md has
+# both).
+option(DMVR_SYNTH_XCV_SCAN "synthesise the scan unit for xcv too (about 10 CPU minutes)" OFF)
+set(scan_families xc7)
+if(DMVR_SYNTH_XCV_SCAN)
+  list(APPEND scan_families xcv)
+endif()
+dmvr_add_synth(dmvr_displace_scan TOP dmvr_displace_scan FAMILIES ${scan_families}
   SOURCES ${DMVR_DISPLACE_SCAN_HDL})
 # The dual pipeline's raster unit: the scan unit with its texture path and perspective tied off
 # (scripts/displace-rtl-study adds it to the scan unit's logic).

@@ -1,6 +1,7 @@
 // Unit test: hdl/displace/dmvr_displace_point.sv against dmvr::fixed_scan_sample() and
 // dmvr::fixed_displace_sample() (cpp_model/include/dmvr/fixed/scan_point.h), bit-exact on every
-// output beat (the sample and the displaced point) and on every texture request (the taps),
+// output beat (the sample and the displaced point), on every texture request (the taps) and on
+// every early sample of a tagged job (tagged_*),
 // through scoreboards, with random source idles, sink stalls, texture-port stalls and response
 // latencies. Jobs come as the edge walker and the span interpolator make them (row and column
 // crossings, span points, vertices) in contexts of 1 to 12 jobs, with the samples' fields random
@@ -74,6 +75,8 @@ class PointPorts {
   virtual bool req_valid() = 0;
   virtual std::uint64_t req() = 0;
   virtual bool rsp_ready() = 0;
+  virtual bool tagged_valid() = 0;
+  virtual Bits tagged() = 0;
   virtual void tick() = 0;
   virtual void reset() = 0;
   virtual std::uint64_t cycle() const = 0;
@@ -106,6 +109,10 @@ class PointDut final : public PointPorts {
   bool req_valid() override { return sim_->tex_req_valid_o; }
   std::uint64_t req() override { return sim_->tex_req_data_o; }
   bool rsp_ready() override { return sim_->tex_rsp_ready_o; }
+  bool tagged_valid() override { return sim_->tagged_valid_o; }
+  Bits tagged() override {
+    return dmvr::unit::from_port(sim_->tagged_data_o, kSampleBits + kTagBits);
+  }
   void tick() override { sim_.tick(); }
   void reset() override { sim_.reset(); }
   std::uint64_t cycle() const override { return sim_.cycle(); }
@@ -291,6 +298,9 @@ TEST_P(DisplacePoint, MatchesModel) {
     }
     dmvr::sim::Scoreboard<Out> outputs(label, format);
     dmvr::sim::Scoreboard<std::uint64_t> requests(label + " texture request");
+    // A tagged job's sample, early: u and v undivided unless perspective and wrapping.
+    dmvr::sim::Scoreboard<Out> tagged(label + " tagged", format);
+    const bool tagged_divided = perspective && map.port.wrap_u;
     dmvr::sim::Watchdog watchdog(label, 200 + 4 * traffic.latency);
     dut.frame(perspective, map.port.wrap_u, static_cast<unsigned>(map.port.width),
               static_cast<unsigned>(map.port.height));
@@ -322,6 +332,13 @@ TEST_P(DisplacePoint, MatchesModel) {
         expected.tag = beat.tag;
         outputs.expect(expected);
         requests.expect(expected_taps(expected.sample, map.port));
+        if (beat.tag != 0) {
+          Out early;
+          early.sample = expected.sample;
+          if (!tagged_divided) early.sample.u = early.sample.uq, early.sample.v = early.sample.vq;
+          early.tag = beat.tag;
+          tagged.expect(early);
+        }
         ++next;
         in_valid = false;
         moved = true;
@@ -336,6 +353,13 @@ TEST_P(DisplacePoint, MatchesModel) {
         rsp_valid = false;
         moved = true;
       }
+      if (dut.tagged_valid()) {
+        const Bits bits = dut.tagged();
+        Out early;
+        early.sample = get_sample(bits, 0);
+        early.tag = bits.get(kSampleBits, kTagBits);
+        tagged.observe(early, dut.cycle());
+      }
       if (dut.out_valid() && out_ready) {
         outputs.observe(decode(dut.out()), dut.cycle());
         out_at.push_back(dut.cycle());
@@ -346,6 +370,7 @@ TEST_P(DisplacePoint, MatchesModel) {
     }
     outputs.finish(dut.cycle());
     requests.finish(dut.cycle());
+    tagged.finish(dut.cycle());
     EXPECT_TRUE(memory.empty());
     if (traffic.idle == 0 && traffic.stall == 0 && traffic.req_stall == 0 &&
         traffic.latency == 0 && std::string(point.name) == "rtl_default") {

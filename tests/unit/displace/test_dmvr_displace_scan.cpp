@@ -7,9 +7,9 @@
 // (perspective and parallel, both texture interpolations, image sizes 5 to 90); the teapot,
 // whose poles have joined vertices; random triangles with coincident vertices, vertices at the
 // same place, on row and pixel centres, flat and sliver triangles and a vertex at the guard
-// band. Also: the single and dual pipelines' second pass (and dmvr_displace_raster) against
-// the model's, and a row longer than the emitter's chains raises overflow_o. Each run prints
-// its cycles per triangle and per point.
+// band; tiny triangles. Also: the single and dual pipelines' second pass (and
+// dmvr_displace_raster) against the model's, and a row longer than the emitter's chains raises
+// overflow_o. Each run prints its cycles per triangle and per point.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -211,6 +211,31 @@ TEST_P(DisplaceScan, RandomTriangles) {
   }
   expect_model(sim_, "random", in, GetParam().options, rng_, totals_);
   report(std::string("random, ") + GetParam().name, totals_);
+}
+
+// Triangles as small as the second pass's (0.8 by 0.35 pixels), 200 alike, crossing no pixel
+// row and crossing one, undisplaced: the model's stream, and the cycles per triangle
+// (docs/displacement.md, "Cycles").
+TEST_P(DisplaceScan, TinyTriangles) {
+  std::vector<std::uint16_t> texel(1, 0);
+  for (const bool crossing : {false, true}) {
+    FixedScanInput in;
+    in.settings = {.width = 64, .height = 64, .perspective = false,
+                   .map = {texel.data(), 1, 1, false}};
+    for (int k = 0; k < 200; ++k) {
+      FixedScanVertex a{}, b{}, c{};
+      const int64_t x = (k % 50) * 256 + 30, y = (k / 50) * 1024 + (crossing ? 100 : 10);
+      a.sx = x, a.sy = y, b.sx = x + 200, b.sy = y + 60, c.sx = x + 40, c.sy = y + 90;
+      for (FixedScanVertex* v : {&a, &b, &c}) v->q = dmvr::unit::kUnitOne;
+      in.triangles.push_back({a, c, b});
+    }
+    Totals totals;
+    const ScanDriveResult r = expect_model(sim_, crossing ? "one row" : "no row", in,
+                                           GetParam().options, rng_, totals);
+    EXPECT_EQ(r.rows, crossing ? 200u : 0u);
+    report(std::string("tiny triangles, ") + (crossing ? "one row, " : "no row, ") +
+               GetParam().name, totals);
+  }
 }
 
 // The variants of docs/interfaces.md §12.7 on displaced sphere views: the single pipeline's two
